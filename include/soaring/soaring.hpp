@@ -1,0 +1,20 @@
+#pragma once
+// soaring: gliders harvesting energy from transient turbulence.
+// Umbrella header: includes every public component.
+
+#include "soaring/core/errors.hpp"
+#include "soaring/core/random.hpp"
+#include "soaring/core/scales.hpp"
+#include "soaring/core/vec.hpp"
+#include "soaring/wind/concepts.hpp"
+#include "soaring/wind/diagnostics.hpp"
+#include "soaring/wind/fourier_wind.hpp"
+#include "soaring/wind/interpolation.hpp"
+#include "soaring/wind/lattice.hpp"
+#include "soaring/wind/params.hpp"
+#include "soaring/wind/spectrum.hpp"
+
+namespace soaring {
+static_assert(WindField<FourierWind>, "FourierWind must model WindField");
+static_assert(WindField<UniformWind>, "UniformWind must model WindField");
+}  // namespace soaring

@@ -1,0 +1,47 @@
+#pragma once
+// Parameters of the kinematic turbulence model (SPEC section 3), in SI units.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "soaring/core/errors.hpp"
+#include "soaring/core/scales.hpp"
+
+namespace soaring {
+
+struct WindParams {
+  // Fourier modes per axis: the lattice holds wavevectors n in [-N/2+1, N/2-1]^3
+  // (the Nyquist planes |n_i| = N/2 are dropped, SPEC 3). Even, 4 <= N <= 512.
+  int n = 64;
+  // Edge of the periodic box B [m].
+  double box_size = 500.0;
+  // Per-component RMS wind sigma [m/s]: each component's expected variance is
+  // exactly sigma^2. The reference code's value is the default; the published
+  // text's 0.5 m/s is `sigma = 0.5`.
+  double sigma = 1.0;
+  // Correlation time tau_c [s] of modes at |k| = 1/l_c; mode n decorrelates on
+  // tau(k) = tau_c (l_c k)^(-2/3). `frozen` (infinity) gives a frozen field.
+  double tau_c = 32.0;
+  // Seed of the field's random streams (initial draw and OU noise).
+  std::uint64_t seed = 0;
+  // Unit system used to non-dimensionalise (SPEC 1).
+  Scales scales = Scales::paper();
+
+  static constexpr double frozen = std::numeric_limits<double>::infinity();
+
+  [[nodiscard]] bool is_frozen() const noexcept { return std::isinf(tau_c) && tau_c > 0.0; }
+
+  void validate() const {
+    detail::require(n >= 4 && n <= 512 && n % 2 == 0, "WindParams.n", n,
+                    "an even integer in [4, 512]");
+    detail::require_positive(box_size, "WindParams.box_size");
+    detail::require(std::isfinite(sigma) && sigma >= 0.0, "WindParams.sigma", sigma,
+                    "a finite number >= 0 [m/s]");
+    detail::require(!std::isnan(tau_c) && tau_c > 0.0, "WindParams.tau_c", tau_c,
+                    "a number > 0 [s], or WindParams::frozen (infinity) for a frozen field");
+    scales.validate();
+  }
+};
+
+}  // namespace soaring
