@@ -30,13 +30,23 @@ TEST_CASE("sincos_turns matches std::sin and std::cos of 2 pi v") {
   double worst = 0.0;
   for (int i = 0; i <= 100000; ++i) {
     const double v = i / 100001.0;
-    double s = 0.0, c = 0.0;
-    detail::sincos_turns(v, s, c);
-    worst = std::max(worst, std::abs(s - std::sin(2.0 * std::numbers::pi * v)));
-    worst = std::max(worst, std::abs(c - std::cos(2.0 * std::numbers::pi * v)));
+    const detail::SinCos sc = detail::sincos_turns(v);
+    worst = std::max(worst, std::abs(sc.sin - std::sin(2.0 * std::numbers::pi * v)));
+    worst = std::max(worst, std::abs(sc.cos - std::cos(2.0 * std::numbers::pi * v)));
   }
   // std::sin(2 pi v) itself carries the rounding of 2 pi v (~4e-16 near v = 1).
   CHECK(worst < 2e-15);
+}
+
+TEST_CASE("sqrt_nonnegative matches std::sqrt") {
+  const CounterRng rng(2, RngDomain::user);
+  double worst = 0.0;
+  for (std::uint64_t i = 0; i < 100000; ++i) {
+    const double x = 40.0 * detail::u01_open_closed(rng.bits(i)[0]);  // -2 log u spans [0, 74]
+    worst = std::max(worst, std::abs(detail::sqrt_nonnegative(x) / std::sqrt(x) - 1.0));
+  }
+  CHECK(worst < 4e-16);  // ~1 ulp after the Heron correction
+  CHECK(detail::sqrt_nonnegative(0.0) < 1e-149);
 }
 
 TEST_CASE("normals: moments, and the same numbers however the range is split") {

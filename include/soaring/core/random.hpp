@@ -71,11 +71,32 @@ inline double log_positive(double x) noexcept {
   return ed * std::numbers::ln2 + 2.0 * s * p;
 }
 
+// Square root of x >= 0 without a library call (so that loops using it
+// vectorise without -fno-math-errno): bit-trick estimate of 1/sqrt(x), four
+// Newton steps (relative error 3e-2 -> 1e-21 in exact arithmetic), then one
+// Heron correction; accurate to ~1 ulp. Returns ~1e-150 for x = 0.
+inline double sqrt_nonnegative(double x) noexcept {
+  x = x < 1e-300 ? 1e-300 : x;
+  double y = std::bit_cast<double>(0x5fe6eb50c7b537a9ULL - (std::bit_cast<std::uint64_t>(x) >> 1));
+  const double h = 0.5 * x;
+  y = y * (1.5 - h * y * y);
+  y = y * (1.5 - h * y * y);
+  y = y * (1.5 - h * y * y);
+  y = y * (1.5 - h * y * y);
+  const double r = x * y;
+  return r + 0.5 * y * (x - r * r);
+}
+
 // sin and cos of 2 pi v for v in [0, 1), branch-free: reduce to the nearest
 // quarter turn, |theta| <= pi/4, Taylor series to theta^17 / theta^18
-// (truncation < 1e-17), then rotate by the quadrant.
-inline void sincos_turns(double v, double& s, double& c) noexcept {
-  const double q = std::floor(4.0 * v + 0.5);
+// (truncation < 1e-17), then rotate by the quadrant. Rounding uses an int
+// conversion, not std::floor, which compilers vectorise only under
+// -fno-trapping-math.
+struct SinCos {
+  double sin, cos;
+};
+inline SinCos sincos_turns(double v) noexcept {
+  const double q = static_cast<double>(static_cast<int>(4.0 * v + 0.5));  // 0..4
   const double t = 2.0 * std::numbers::pi * (v - 0.25 * q);
   const double t2 = t * t;
   double ps = 1.0 / 355687428096000.0;  // 1/17!
@@ -99,12 +120,12 @@ inline void sincos_turns(double v, double& s, double& c) noexcept {
   pc = pc * -t2 + 1.0 / 2.0;
   pc = pc * -t2 + 1.0;
   const double cs = pc;
-  const auto quadrant = static_cast<std::int64_t>(q) & 3;
-  const bool swap = (quadrant & 1) != 0;
+  // Quadrant in {0, 1, 2, 3} kept in floating point so the selects vectorise.
+  const double quadrant = q >= 4.0 ? q - 4.0 : q;
+  const bool swap = quadrant == 1.0 || quadrant == 3.0;
   const double s0 = swap ? cs : sn;
   const double c0 = swap ? sn : cs;
-  s = (quadrant >= 2) ? -s0 : s0;
-  c = (quadrant == 1 || quadrant == 2) ? -c0 : c0;
+  return {quadrant >= 2.0 ? -s0 : s0, (quadrant == 1.0 || quadrant == 2.0) ? -c0 : c0};
 }
 
 }  // namespace detail
@@ -185,12 +206,10 @@ class CounterRng {
   static void box_muller(const double* u1, const double* u2, double* z1, double* z2,
                          std::size_t n) noexcept {
     for (std::size_t p = 0; p < n; ++p) {
-      const double r = std::sqrt(-2.0 * detail::log_positive(u1[p]));
-      double s = 0.0;
-      double c = 0.0;
-      detail::sincos_turns(u2[p], s, c);
-      z1[p] = r * c;
-      z2[p] = r * s;
+      const double r = detail::sqrt_nonnegative(-2.0 * detail::log_positive(u1[p]));
+      const detail::SinCos sc = detail::sincos_turns(u2[p]);
+      z1[p] = r * sc.cos;
+      z2[p] = r * sc.sin;
     }
   }
 
@@ -199,11 +218,9 @@ class CounterRng {
     const std::size_t pair = (j & 2U) ? 1 : 0;
     const double u1 = detail::u01_open_closed(b[2 * pair]);
     const double u2 = detail::u01_closed_open(b[2 * pair + 1]);
-    const double r = std::sqrt(-2.0 * detail::log_positive(u1));
-    double s = 0.0;
-    double c = 0.0;
-    detail::sincos_turns(u2, s, c);
-    return (j & 1U) ? r * s : r * c;
+    const double r = detail::sqrt_nonnegative(-2.0 * detail::log_positive(u1));
+    const detail::SinCos sc = detail::sincos_turns(u2);
+    return (j & 1U) ? r * sc.sin : r * sc.cos;
   }
 
   Engine::key_type key_ = {{0, 0}};
