@@ -6,6 +6,7 @@
 #include "soaring/core/random.hpp"
 #include "soaring/core/scales.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/kernel/kernel.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/diagnostics.hpp"
 #include "soaring/wind/fourier_wind.hpp"
@@ -17,4 +18,13 @@
 namespace soaring {
 static_assert(WindField<FourierWind>, "FourierWind must model WindField");
 static_assert(WindField<UniformWind>, "UniformWind must model WindField");
+static_assert(Kernel<KolmogorovKernel>, "KolmogorovKernel must model Kernel");
+static_assert(Kernel<LatticeKernel>, "LatticeKernel must model Kernel");
+static_assert(Kernel<SquaredExponentialKernel>, "SquaredExponentialKernel must model Kernel");
+static_assert(Kernel<Tabulated<KolmogorovKernel>>,
+              "Tabulated<KolmogorovKernel> must model Kernel");
+static_assert(Kernel<Tabulated<LatticeKernel, float>>,
+              "Tabulated<LatticeKernel, float> must model Kernel");
+static_assert(GridKernel<KolmogorovKernel> && GridKernel<LatticeKernel>,
+              "the spectral kernels must offer evaluate_grid");
 }  // namespace soaring

@@ -1,0 +1,11 @@
+#pragma once
+// Covariance kernels (SPEC section 4): the Kernel concept, the paper's
+// continuum Kolmogorov kernel, the lattice field's own covariance, the
+// tabulated kernel with a measured error bound, and a squared-exponential
+// kernel for tests. See docs/kernels.md.
+
+#include "soaring/kernel/concepts.hpp"
+#include "soaring/kernel/kolmogorov.hpp"
+#include "soaring/kernel/lattice_kernel.hpp"
+#include "soaring/kernel/squared_exponential.hpp"
+#include "soaring/kernel/tabulated.hpp"

@@ -1,0 +1,53 @@
+# soaring_tests: one doctest executable built from every tests/test_*.cpp
+# (globbed, so a new test_<area>.cpp is picked up on the next build) plus
+# main.cpp, which holds the doctest main. Each TEST_CASE becomes one ctest test
+# through doctest_discover_tests. The packaging tests below carry the label
+# "packaging".
+
+find_package(doctest REQUIRED)   # its config also puts doctest.cmake on CMAKE_MODULE_PATH
+include(doctest)
+# doctest 2.4.9's discovery script breaks on test names containing '[', ']'
+# or ';'; use our robust drop-in (same interface) instead.
+set(_DOCTEST_DISCOVER_TESTS_SCRIPT "${PROJECT_SOURCE_DIR}/cmake/soaringDoctestAddTests.cmake")
+
+file(GLOB soaring_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+
+add_executable(soaring_tests main.cpp ${soaring_test_sources})
+target_link_libraries(soaring_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
+
+doctest_discover_tests(soaring_tests
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+  PROPERTIES LABELS unit)
+
+# ---------------------------------------------------------------------------
+# Packaging tests: a tiny consumer project built against (1) an installed
+# soaring found with find_package(soaring CONFIG) and (2) the source tree via
+# add_subdirectory. Each configures and builds other CMake projects, so they
+# run one at a time (RUN_SERIAL).
+# ---------------------------------------------------------------------------
+set(_soaring_pkg_common_args
+  "-DSOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer"
+  "-DGENERATOR=${CMAKE_GENERATOR}"
+  "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}")
+if(CMAKE_MAKE_PROGRAM)
+  list(APPEND _soaring_pkg_common_args "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}")
+endif()
+if(CMAKE_PREFIX_PATH)
+  # ';' would split the add_test() argument: pass the list '|'-separated.
+  string(REPLACE ";" "|" _soaring_pkg_prefix_path "${CMAKE_PREFIX_PATH}")
+  list(APPEND _soaring_pkg_common_args "-DEXTRA_PREFIX_PATH=${_soaring_pkg_prefix_path}")
+endif()
+
+foreach(_mode IN ITEMS find_package add_subdirectory)
+  add_test(NAME packaging.${_mode}
+    COMMAND "${CMAKE_COMMAND}"
+      ${_soaring_pkg_common_args}
+      "-DMODE=${_mode}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging/${_mode}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_consumer.cmake")
+  set_tests_properties(packaging.${_mode} PROPERTIES
+    LABELS packaging
+    TIMEOUT 300
+    RUN_SERIAL TRUE)
+endforeach()
