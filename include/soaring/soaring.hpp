@@ -7,6 +7,8 @@
 #include "soaring/core/scales.hpp"
 #include "soaring/core/vec.hpp"
 #include "soaring/kernel/kernel.hpp"
+#include "soaring/predict/concepts.hpp"
+#include "soaring/predict/gaussian_process.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/diagnostics.hpp"
 #include "soaring/wind/fourier_wind.hpp"

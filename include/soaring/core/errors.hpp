@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace soaring {
@@ -35,23 +36,27 @@ std::string to_text(const T& value) {
 }
 
 template <class T>
-[[noreturn]] void throw_invalid(const std::string& parameter, const T& value,
-                                const std::string& allowed) {
-  throw invalid_argument(parameter, "soaring: invalid " + parameter + " = " + to_text(value) +
-                                        " (allowed: " + allowed + ")");
+[[noreturn]] void throw_invalid(std::string_view parameter, const T& value,
+                                std::string_view allowed) {
+  const std::string name(parameter);
+  throw invalid_argument(name, "soaring: invalid " + name + " = " + to_text(value) +
+                                   " (allowed: " + std::string(allowed) + ")");
 }
 
-// Throws unless `ok`; the message names the parameter, value and range.
+// Throws unless `ok`; the message names the parameter, value and range. The
+// strings are only built on failure, so checks cost nothing in hot paths
+// (build a computed `allowed` text only inside `if (!ok)`).
 template <class T>
-void require(bool ok, const std::string& parameter, const T& value, const std::string& allowed) {
-  if (!ok) throw_invalid(parameter, value, allowed);
+void require(bool ok, std::string_view parameter, const T& value, std::string_view allowed) {
+  if (!ok) [[unlikely]]
+    throw_invalid(parameter, value, allowed);
 }
 
-inline void require_finite(double value, const std::string& parameter) {
+inline void require_finite(double value, std::string_view parameter) {
   require(std::isfinite(value), parameter, value, "a finite number");
 }
 
-inline void require_positive(double value, const std::string& parameter) {
+inline void require_positive(double value, std::string_view parameter) {
   require(std::isfinite(value) && value > 0.0, parameter, value, "a finite number > 0");
 }
 

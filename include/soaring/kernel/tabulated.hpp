@@ -105,8 +105,9 @@ class Tabulated {
     }
     // out[i] = K(r[i], time()).
     void evaluate(std::span<const double> r, std::span<double> out) const {
-      detail::require(out.size() == r.size(), "Tabulated::Slice::evaluate out.size()", out.size(),
-                      "equal to r.size() = " + detail::to_text(r.size()));
+      if (out.size() != r.size())
+        detail::throw_invalid("Tabulated::Slice::evaluate out.size()", out.size(),
+                              "equal to r.size() = " + detail::to_text(r.size()));
       for (std::size_t i = 0; i < r.size(); ++i)
         out[i] = (*this)(r[i]);
     }

@@ -69,11 +69,9 @@ inline void phase_row(double theta, int k, double* re, double* im) noexcept {
 // Eight doubles in one vector register (GCC/Clang vector extension; split
 // into narrower registers on machines without AVX-512).
 using simd8 = double __attribute__((vector_size(64)));
-inline simd8 load8(const double* p) noexcept {
-  simd8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// Out-parameter rather than return value: returning a 64-byte vector by value
+// changes the ABI on machines without AVX-512 (GCC -Wpsabi).
+inline void load8(simd8& v, const double* p) noexcept { std::memcpy(&v, p, sizeof v); }
 // Fixed-order horizontal sum.
 inline double sum8(const simd8& v) noexcept {
   return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
@@ -118,8 +116,9 @@ class FourierWind {
 
   // Winds at many points; reads the modes once per tile of points.
   void velocities(std::span<const Vec3> points, std::span<Vec3> out) const {
-    detail::require(out.size() == points.size(), "FourierWind::velocities out.size()",
-                    out.size(), "equal to points.size() = " + detail::to_text(points.size()));
+    if (out.size() != points.size())
+      detail::throw_invalid("FourierWind::velocities out.size()", out.size(),
+                            "equal to points.size() = " + detail::to_text(points.size()));
     evaluate(points, out);
   }
 
@@ -194,7 +193,7 @@ class FourierWind {
 
  private:
   static constexpr int tile = 8;         // points per tile of phases
-  static constexpr int super_tile = 256; // points per parallel pass (bounds scratch memory)
+  static constexpr int super_tile = 32;  // points per pass: phases + a mode slice stay in L2
 
   [[nodiscard]] static bool parallel_ok() noexcept {
 #if defined(_OPENMP)
@@ -388,11 +387,17 @@ class FourierWind {
           yzi[g] = yr0 * zi + yi0 * zr;
         }
         for (int x = 0; x < row; x += 8) {
-          const simd8 a0 = detail::load8(c0r + x), b0 = detail::load8(c0i + x);
-          const simd8 a1 = detail::load8(c1r + x), b1 = detail::load8(c1i + x);
-          const simd8 a2 = detail::load8(c2r + x), b2 = detail::load8(c2i + x);
+          simd8 a0, b0, a1, b1, a2, b2;
+          detail::load8(a0, c0r + x);
+          detail::load8(b0, c0i + x);
+          detail::load8(a1, c1r + x);
+          detail::load8(b1, c1i + x);
+          detail::load8(a2, c2r + x);
+          detail::load8(b2, c2i + x);
           for (int g = 0; g < G; ++g) {
-            const simd8 pxr = detail::load8(xr[g] + x), pxi = detail::load8(xi[g] + x);
+            simd8 pxr, pxi;
+            detail::load8(pxr, xr[g] + x);
+            detail::load8(pxi, xi[g] + x);
             const simd8 pr = pxr * yzr[g] - pxi * yzi[g];
             const simd8 pi = pxr * yzi[g] + pxi * yzr[g];
             s[g][0] += a0 * pr - b0 * pi;

@@ -87,6 +87,7 @@ class LatticeTransform {
   }
 
   [[nodiscard]] int grid_size() const noexcept { return m_; }
+  [[nodiscard]] int oversample() const noexcept { return oversample_; }
 
   // The field's current values on the grid.
   [[nodiscard]] GridField transform(const FourierWind& wind) {
@@ -97,10 +98,12 @@ class LatticeTransform {
 
   // Overwrites `out` (which must be a grid of grid_size()^3 points).
   void transform(const FourierWind& wind, GridField& out) {
-    detail::require(wind.n() == n_, "LatticeTransform: wind n", wind.n(),
-                    "equal to the transform's n = " + detail::to_text(n_));
-    detail::require(out.m() == m_, "LatticeTransform: output grid m", out.m(),
-                    "equal to the transform's grid size " + detail::to_text(m_));
+    if (wind.n() != n_)
+      detail::throw_invalid("LatticeTransform: wind n", wind.n(),
+                            "equal to the transform's n = " + detail::to_text(n_));
+    if (out.m() != m_)
+      detail::throw_invalid("LatticeTransform: output grid m", out.m(),
+                            "equal to the transform's grid size " + detail::to_text(m_));
     fill_input(wind);
     fftw_execute_dft_c2r(plan_->get(), complex_in(), out.data());
   }
