@@ -236,4 +236,75 @@ void BM_GpRefactor(benchmark::State& state) {
 }
 BENCHMARK(BM_GpRefactor)->Arg(50)->Unit(benchmark::kMicrosecond);
 
+// ---- at_time: the predictor frozen at one prediction time ----
+
+// Building the slice: M table time slices (4 x 128 doubles each) plus the
+// SoA copy of positions and alpha. Refilled in place (the planner's use: one
+// per decision time), so no allocation after the first iteration.
+void BM_GpAtTimeBuildTabulated(benchmark::State& state) {
+  const auto gp = filled(tabulated_kernel(), static_cast<int>(state.range(0)));
+  const double t_star = gp.sample((gp.oldest_slot() + gp.size() - 1) % gp.size()).t + 2.0;
+  auto slice = gp.at_time(t_star);
+  double dt = 0.0;
+  for (auto _ : state) {
+    dt = dt < 2.0 ? dt + 0.01 : 0.0;
+    gp.at_time(t_star + dt, slice);
+    benchmark::DoNotOptimize(&slice);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GpAtTimeBuildTabulated)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// The same, allocating a new slice each time.
+void BM_GpAtTimeBuildNewTabulated(benchmark::State& state) {
+  const auto gp = filled(tabulated_kernel(), static_cast<int>(state.range(0)));
+  const double t_star = gp.sample((gp.oldest_slot() + gp.size() - 1) % gp.size()).t + 2.0;
+  for (auto _ : state) {
+    auto slice = gp.at_time(t_star);
+    benchmark::DoNotOptimize(&slice);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GpAtTimeBuildNewTabulated)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// 3-component mean through the slice, at the same query points as
+// BM_GpPredictTabulated but all at one t* (2 t_c after the newest sample).
+template <class K>
+void at_time_predict_loop(benchmark::State& state, const K& kernel) {
+  const auto gp = filled(kernel, static_cast<int>(state.range(0)));
+  const Queries q = queries(gp, 64);
+  const auto slice = gp.at_time(q.t[0]);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t j = i++ & 63;
+    benchmark::DoNotOptimize(slice.predict(q.x[j]));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_GpAtTimePredictTabulated(benchmark::State& state) {
+  at_time_predict_loop(state, tabulated_kernel());
+}
+BENCHMARK(BM_GpAtTimePredictTabulated)->Arg(20)->Arg(50);
+
+void BM_GpAtTimePredictRational(benchmark::State& state) {
+  at_time_predict_loop(state, RationalKernel{});
+}
+BENCHMARK(BM_GpAtTimePredictRational)->Arg(50);
+
+void BM_GpAtTimeVarianceTabulated(benchmark::State& state) {
+  const auto gp = filled(tabulated_kernel(), static_cast<int>(state.range(0)));
+  const Queries q = queries(gp, 64);
+  const auto slice = gp.at_time(q.t[0]);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t j = i++ & 63;
+    benchmark::DoNotOptimize(slice.variance(q.x[j]));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GpAtTimeVarianceTabulated)->Arg(50);
+
 }  // namespace

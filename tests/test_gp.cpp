@@ -673,9 +673,10 @@ double centre_time(const GaussianProcess<K>& gp) {
 //     |dK| <= 1e-14 (a few ulp of the O(1) cubic's terms); generic kernels
 //     (and lags beyond t_max) run the parent's arithmetic: dK = 0;
 //   - mean: |d mean_c| <= sum_i |alpha_ic| max |dK|, plus 1e-16 rounding;
-//   - variance: |d var| <= sigma^2 (2 |A^{-1} k|_1 max|dK| + 1e-16), the
-//     first-order change of k^T A^{-1} k (the sum itself is the parent's
-//     arithmetic).
+//   - variance: |d var| <= sigma^2 (2 |A^{-1} k|_1 max|dK| + 8 eps |k|^T |A^{-1}| |k|):
+//     the first-order change of k^T A^{-1} k, plus the rounding of that sum
+//     (the same arithmetic on inputs that differ by an ulp rounds
+//     differently; A^{-1} has entries up to ~1e3 here, so the terms cancel).
 // Returns the largest |dK| seen.
 template <class K>
 double check_at_time(const GaussianProcess<K>& gp, double t_star, const Vec3& centre,
@@ -708,11 +709,22 @@ double check_at_time(const GaussianProcess<K>& gp, double t_star, const Vec3& ce
       worst_mean = std::max(worst_mean, std::abs(m1[c] - m2[c]));
       CHECK(std::abs(m1[c] - m2[c]) <= sum_alpha[c] * dk + 1e-16);
     }
-    const Eigen::VectorXd kv = Eigen::Map<const Eigen::VectorXd>(k2.data(), n);
-    const double bk = (inv * kv).cwiseAbs().sum();
+    // |A^{-1} k|_1 and |k|^T |A^{-1}| |k| by plain loops (Eigen products of
+    // temporaries trip GCC 12's false -Wuse-after-free without -march).
+    double bk = 0.0, kbk = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double yi = 0.0, zi = 0.0;
+      for (int j = 0; j < n; ++j) {
+        yi += inv(i, j) * k2[j];
+        zi += std::abs(inv(i, j) * k2[j]);
+      }
+      bk += std::abs(yi);
+      kbk += std::abs(k2[i]) * zi;
+    }
+    const double eps = std::numeric_limits<double>::epsilon();
     const double v2 = gp.variance(t_star, x), v1 = slice.variance(x);
     worst_var = std::max(worst_var, std::abs(v1 - v2));
-    CHECK(std::abs(v1 - v2) <= gp.kernel().variance() * (2.0 * bk * dk + 1e-16));
+    CHECK(std::abs(v1 - v2) <= gp.kernel().variance() * (2.0 * bk * dk + 8.0 * eps * kbk));
   }
   MESSAGE("t* - t_newest = " << t_star - centre_time(gp) << ": max |dK| " << worst_k
                              << ", max |d mean| " << worst_mean << " v_c, max |d var| "

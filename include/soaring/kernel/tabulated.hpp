@@ -113,6 +113,15 @@ class Tabulated {
     }
     // The fixed lag |t| of this slice.
     [[nodiscard]] double time() const noexcept { return t_; }
+    // The raw cubics, for callers that evaluate many slices at once (SIMD over
+    // slices): for 0 <= r <= r_max(), u = sqrt(r * r_scale()),
+    // i = min(int(u), cells() - 1), a = u - i, c = coefficients().data() + 4 i,
+    // operator()(r) = ((c[3] a + c[2]) a + c[1]) a + c[0]; for r > r_max()
+    // call operator() (the exact kernel, counted as a fallback).
+    [[nodiscard]] std::span<const double> coefficients() const noexcept { return c_; }
+    [[nodiscard]] double r_max() const noexcept { return r_max_; }
+    [[nodiscard]] double r_scale() const noexcept { return r_scale_; }
+    [[nodiscard]] int cells() const noexcept { return n_; }
 
    private:
     friend class Tabulated;

@@ -124,6 +124,16 @@ concept gp_sliceable_kernel = requires(const K k, double t) {
   { k.t_max() } -> std::convertible_to<double>;
 };
 
+// Slices that expose their cubics (Tabulated<K>::Slice): evaluated with SIMD
+// over the samples instead of one operator() call per sample.
+template <class S>
+concept gp_raw_slice = requires(const S s) {
+  { s.coefficients().data() } -> std::convertible_to<const double*>;
+  { s.r_max() } -> std::convertible_to<double>;
+  { s.r_scale() } -> std::convertible_to<double>;
+  { s.cells() } -> std::convertible_to<int>;
+};
+
 template <class K>
 struct gp_slice_type {
   struct type {};  // generic kernels: no slices
@@ -408,6 +418,7 @@ class GaussianProcess {
    public:
     using slice_type = typename detail::gp_slice_type<K>::type;
     static constexpr bool tabulated = detail::gp_sliceable_kernel<K>;
+    static constexpr bool raw = tabulated && detail::gp_raw_slice<slice_type>;
 
     TimeSlice() = default;
 
@@ -503,6 +514,7 @@ class GaussianProcess {
         lag[i] = std::abs(t - gp.t_[i]);  // as kernel_chunk: |t - t_i|
       }
       use_slice_.assign(static_cast<std::size_t>(n), 0);
+      unsliced_ = n;
       if constexpr (tabulated) {
         const double t_max = static_cast<double>(gp.kernel_.t_max());
         if (slices_.size() < static_cast<std::size_t>(n))
@@ -511,11 +523,31 @@ class GaussianProcess {
           if (!(lag[i] <= t_max))
             continue;  // the table would fall back to the kernel: so do we
           use_slice_[i] = 1;
+          --unsliced_;
           if constexpr (requires(slice_type& s) { gp.kernel_.time_slice(lag[i], s); })
             gp.kernel_.time_slice(lag[i], slices_[i]);  // reuses the slice's storage
           else
             slices_[i] = gp.kernel_.time_slice(lag[i]);
         }
+      }
+      if constexpr (raw) {
+        // One table: every slice has the same r-grid; samples without a
+        // slice point at zeros (their value is replaced by the kernel's).
+        base_.assign(static_cast<std::size_t>(n), nullptr);
+        cells_ = 1;
+        for (int i = 0; i < n; ++i)
+          if (use_slice_[i]) {
+            const slice_type& sl = slices_[i];
+            r_max_ = static_cast<double>(sl.r_max());
+            r_scale_ = static_cast<double>(sl.r_scale());
+            cells_ = static_cast<int>(sl.cells());
+          }
+        if (unsliced_ > 0)
+          zeros_.assign(4 * static_cast<std::size_t>(cells_), 0.0);
+        for (int i = 0; i < n; ++i)
+          base_[i] = use_slice_[i] ? slices_[i].coefficients().data() : zeros_.data();
+        if (unsliced_ == n)
+          r_max_ = -1.0;  // every lookup takes the kernel path
       }
     }
 
@@ -534,7 +566,41 @@ class GaussianProcess {
       rm = rm.sqrt();
       const double* lag = soa_.data() + 6 * p + i0;
       const K& kernel = gp_->kernel_;
-      if constexpr (tabulated) {
+      if constexpr (raw) {
+        // u = sqrt(r / r_max) n_r, the cell and the cubic, as Slice::operator()
+        // (bit-identical); the clamp before the conversion keeps the index
+        // in range for any r (also NaN), those lookups are redone below.
+        alignas(64) std::array<double, chunk> u;
+        const double rs = r_scale_, rmax = r_max_, last = static_cast<double>(cells_ - 1);
+        int far = 0;
+        for (int i = 0; i < len; ++i) {
+          u[i] = r[i] * rs;
+          far |= !(r[i] <= rmax) ? 1 : 0;
+        }
+        Eigen::Map<Eigen::ArrayXd> um(u.data(), len);
+        um = um.sqrt();
+        // Cell offsets and local coordinates with SIMD; then per sample four
+        // scalar loads from its own slice (no hardware gather) and the cubic.
+        alignas(64) std::array<int, chunk> off;
+        for (int i = 0; i < len; ++i) {
+          const double uc = u[i] < last ? u[i] : last;
+          const int cell = static_cast<int>(uc);
+          off[i] = 4 * cell;
+          u[i] -= cell;
+        }
+        const double* const* base = base_.data() + i0;
+        for (int i = 0; i < len; ++i) {
+          const double a = u[i];
+          const double* c = base[i] + off[i];
+          out[i] = ((c[3] * a + c[2]) * a + c[1]) * a + c[0];
+        }
+        if (far || unsliced_ > 0) [[unlikely]] {
+          const unsigned char* use = use_slice_.data() + i0;
+          for (int i = 0; i < len; ++i)
+            if (!use[i] || !(r[i] <= rmax))
+              out[i] = static_cast<double>(kernel(r[i], lag[i]));
+        }
+      } else if constexpr (tabulated) {
         const slice_type* s = slices_.data() + i0;
         const unsigned char* use = use_slice_.data() + i0;
         for (int i = 0; i < len; ++i)
@@ -553,7 +619,13 @@ class GaussianProcess {
     int padded_ = 0;
     std::vector<double> soa_;  // x | y | z | alpha_0 | alpha_1 | alpha_2 | lag, padded_ each
     std::vector<unsigned char> use_slice_;
+    int unsliced_ = 0;                // samples without a slice
     std::vector<slice_type> slices_;  // empty for generic kernels
+    // Raw-slice path: per-sample cubics and the (shared) r-grid of the table.
+    std::vector<const double*> base_;
+    std::vector<double> zeros_;
+    double r_max_ = -1.0, r_scale_ = 0.0;
+    int cells_ = 1;
   };
 
   // The predictor at the fixed time t_star (see TimeSlice): for repeated

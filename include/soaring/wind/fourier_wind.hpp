@@ -194,6 +194,8 @@ class FourierWind {
  private:
   static constexpr int tile = 8;         // points per tile of phases
   static constexpr int super_tile = 32;  // points per pass: phases + a mode slice stay in L2
+  // Mode-point products below which evaluation runs on the calling thread.
+  static constexpr std::size_t parallel_min_work = std::size_t{1} << 20;
 
   [[nodiscard]] static bool parallel_ok() noexcept {
 #if defined(_OPENMP)
@@ -300,8 +302,12 @@ class FourierWind {
       const std::size_t tiles = (pn + tile - 1) / tile;
       partial.assign(static_cast<std::size_t>(slices) * pn * 3, 0.0);
       compute_phases(points.subspan(p0, pn), tiles, ph);
+      // Fork only when the work (~0.5 ns per mode and point) dwarfs the
+      // fork-join cost: a single N = 64 point (129k modes) stays serial.
+      const bool fork = parallel_ok() && pn * lattice_.size() >= parallel_min_work;
+      (void)fork;  // unused without OpenMP
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (parallel_ok())
+#pragma omp parallel for schedule(static) if (fork)
 #endif
       for (int s = 0; s < slices; ++s) {
         const auto [zb, ze] = slice_range(s);
