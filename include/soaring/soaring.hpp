@@ -6,6 +6,7 @@
 #include "soaring/core/random.hpp"
 #include "soaring/core/scales.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/dynamics/glider.hpp"
 #include "soaring/kernel/kernel.hpp"
 #include "soaring/predict/concepts.hpp"
 #include "soaring/predict/gaussian_process.hpp"
