@@ -8,8 +8,11 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/kernel/kernel.hpp"
+#include "soaring/plan/random_policy.hpp"
 #include "soaring/predict/concepts.hpp"
 #include "soaring/predict/gaussian_process.hpp"
+#include "soaring/predict/no_information.hpp"
+#include "soaring/sim/statistics.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/diagnostics.hpp"
 #include "soaring/wind/fourier_wind.hpp"
@@ -21,6 +24,7 @@
 namespace soaring {
 static_assert(WindField<FourierWind>, "FourierWind must model WindField");
 static_assert(WindField<UniformWind>, "UniformWind must model WindField");
+static_assert(Predictor<NoInformation>, "NoInformation must model Predictor");
 static_assert(Kernel<KolmogorovKernel>, "KolmogorovKernel must model Kernel");
 static_assert(Kernel<LatticeKernel>, "LatticeKernel must model Kernel");
 static_assert(Kernel<SquaredExponentialKernel>, "SquaredExponentialKernel must model Kernel");

@@ -1,0 +1,29 @@
+#pragma once
+// The no-information predictor (SPEC 5): believes the wind is zero
+// everywhere, with the prior variance. Paired with RandomPolicy it is the
+// random glider, the lower bound of the study.
+
+#include <cmath>
+
+#include "soaring/core/errors.hpp"
+#include "soaring/core/vec.hpp"
+
+namespace soaring {
+
+class NoInformation {
+ public:
+  NoInformation() = default;
+  // sigma2: the prior per-component variance (non-dimensional v_c^2).
+  explicit NoInformation(double sigma2) : sigma2_(sigma2) {
+    detail::require(std::isfinite(sigma2) && sigma2 >= 0.0, "NoInformation sigma2", sigma2,
+                    "a finite number >= 0");
+  }
+  void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
+  [[nodiscard]] Vec3 predict(double /*t*/, const Vec3& /*x*/) const noexcept { return {}; }
+  [[nodiscard]] double variance(double /*t*/, const Vec3& /*x*/) const noexcept { return sigma2_; }
+
+ private:
+  double sigma2_ = 0.0;
+};
+
+}  // namespace soaring

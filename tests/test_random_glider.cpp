@@ -1,0 +1,107 @@
+// The random glider: bank moves, RandomPolicy, NoInformation, and the
+// climb-rate statistic (SPEC 2, 5 and 7).
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "support.hpp"
+
+using namespace soaring;
+
+TEST_CASE("climb_rate is the least-squares slope inside the window") {
+  // A linear series inside the window is reproduced to rounding; samples
+  // outside the window (here a jump before t = 200) are ignored.
+  std::vector<double> t, z;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(0.5 * i);
+    z.push_back(i * 0.5 < 200.0 ? 100.0 : 3.0 - 0.7 * (0.5 * i));  // jump before the window
+  }
+  CHECK(climb_rate(t, z, 200.0, 500.0) == doctest::Approx(-0.7).epsilon(1e-12));
+  // Oracle: on a grid symmetric about its mean m, the least-squares slope of
+  // t^2 is exactly 2 m (the odd central moment vanishes); m = 0.5 here.
+  std::vector<double> tt, yy;
+  for (int i = 0; i <= 10; ++i) {
+    tt.push_back(0.1 * i);
+    yy.push_back(0.01 * i * i);
+  }
+  CHECK(climb_rate(tt, yy, 0.0, 1.0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK_THROWS_AS(climb_rate(t, z, 600.0, 700.0), soaring::invalid_argument);
+  std::vector<double> short_z(3);
+  CHECK_THROWS_AS(climb_rate(t, short_z, 0.0, 1.0), soaring::invalid_argument);
+}
+
+TEST_CASE("allowed moves stay inside the bank limit") {
+  CHECK(allowed_moves(0, 4).count == 3);
+  CHECK(allowed_moves(4, 4).count == 2);
+  CHECK(allowed_moves(4, 4).move[1] == 0);
+  CHECK(allowed_moves(-4, 4).move[0] == 0);
+  CHECK(allowed_moves(0, 0).count == 1);
+}
+
+TEST_CASE("the random policy's bank walk is uniform over the nine levels") {
+  // 4e5 decisions of one glider. The walk mixes in ~40 decisions, so there are
+  // ~1e4 effectively independent samples: the SD of a level's frequency is
+  // ~sqrt(p (1 - p) / 1e4) = 0.003 against p = 1/9 = 0.111; bound 0.012 (4 SD).
+  const GliderParams params;
+  const RandomPolicy policy(params, 5, 0);
+  GliderState s;
+  std::vector<double> count(9, 0.0);
+  const int n = 400000;
+  for (int k = 0; k < n; ++k) {
+    const int move = policy.decide(s, static_cast<std::uint64_t>(k));
+    policy.apply(s, move);
+    const int level = bank_level(s, params);
+    REQUIRE(std::abs(level) <= 4);
+    count[level + 4] += 1.0;
+  }
+  for (double c : count) CHECK(std::abs(c / n - 1.0 / 9.0) < 0.012);
+  // Same seed, glider and decision: same move; another glider: another sequence.
+  const RandomPolicy again(params, 5, 0), other(params, 5, 1);
+  int same = 0, differ = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    same += policy.decide(GliderState{}, k) == again.decide(GliderState{}, k);
+    differ += policy.decide(GliderState{}, k) != other.decide(GliderState{}, k);
+  }
+  CHECK(same == 200);
+  CHECK(differ > 50);
+}
+
+TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
+  // SPEC 2: the bank random walk's uniform distribution over the levels sinks
+  // about 0.80 m/s. 100 gliders x 500 s, climb rate from 200 to 500 s; the
+  // spread between gliders is ~0.04 m/s, so the mean's SE is ~0.004 m/s.
+  const GliderParams params;
+  const Glider glider(params);
+  const NoInformation none;
+  const auto still = [](const Vec3&, double) { return Vec3{}; };
+  std::vector<double> sinks;
+  for (std::uint64_t g = 0; g < 100; ++g) {
+    const RandomPolicy policy(params, 17, g);
+    const CounterRng init(17, RngDomain::glider_initial);
+    const double heading = 2.0 * std::numbers::pi * init.uniform(g);
+    GliderState s;  // SPEC 2: horizontal 10 m/s, uniform heading, bank 0
+    s.velocity = {std::cos(heading), std::sin(heading), 0.0};
+    std::vector<double> t, z;
+    double time = 0.0;
+    for (std::uint64_t k = 0; k < 1000; ++k) {  // 1000 decisions of 0.5 s
+      t.push_back(time);
+      z.push_back(s.position.z);
+      (void)none.predict(time, s.position);  // the random glider's (empty) belief
+      policy.apply(s, policy.decide(s, k));
+      for (int i = 0; i < params.steps_per_decision(); ++i) {
+        s = glider.step(s, time, 0.05, still);
+        time += 0.05;
+      }
+    }
+    t.push_back(time);
+    z.push_back(s.position.z);
+    sinks.push_back(-10.0 * climb_rate(t, z, 200.0, 500.0));  // m/s
+  }
+  const auto [mean, se] = test::mean_se(sinks);
+  MESSAGE("random glider in still air: sink " << mean << " +- " << se << " m/s (100 gliders)");
+  CHECK(se < 0.007);
+  CHECK(std::abs(mean - 0.80) <= 0.02);
+}
