@@ -326,24 +326,8 @@ class GaussianProcess {
     const double* a0 = alpha_[0].data();
     const double* a1 = alpha_[1].data();
     const double* a2 = alpha_[2].data();
-    double s0[8] = {}, s1[8] = {}, s2[8] = {};
-    alignas(64) std::array<double, chunk> k;
-    for (int i0 = 0; i0 < n; i0 += chunk) {
-      const int len = std::min(chunk, n - i0);
-      kernel_chunk(t, x, i0, len, k.data());
-      // Pad to a multiple of 8 with k = 0 (alpha is padded too, with zeros).
-      const int padded = (len + 7) & ~7;
-      for (int i = len; i < padded; ++i)
-        k[i] = 0.0;
-      for (int i = 0; i < padded; i += 8)
-        for (int l = 0; l < 8; ++l) {
-          const double ki = k[i + l];
-          s0[l] += ki * a0[i0 + i + l];
-          s1[l] += ki * a1[i0 + i + l];
-          s2[l] += ki * a2[i0 + i + l];
-        }
-    }
-    return {sum8(s0), sum8(s1), sum8(s2)};
+    return weighted_sums(
+        n, [&](int i0, int len, double* k) { kernel_chunk(t, x, i0, len, k); }, a0, a1, a2);
   }
 
   // Posterior variance of each wind component at (t, x), in v_c^2:
@@ -428,23 +412,8 @@ class GaussianProcess {
       const double* a0 = soa_.data() + 3 * padded_;
       const double* a1 = a0 + padded_;
       const double* a2 = a1 + padded_;
-      double s0[8] = {}, s1[8] = {}, s2[8] = {};
-      alignas(64) std::array<double, chunk> k;
-      for (int i0 = 0; i0 < n; i0 += chunk) {
-        const int len = std::min(chunk, n - i0);
-        kernel_chunk(x, i0, len, k.data());
-        const int padded = (len + 7) & ~7;
-        for (int i = len; i < padded; ++i)
-          k[i] = 0.0;
-        for (int i = 0; i < padded; i += 8)
-          for (int l = 0; l < 8; ++l) {
-            const double ki = k[i + l];
-            s0[l] += ki * a0[i0 + i + l];
-            s1[l] += ki * a1[i0 + i + l];
-            s2[l] += ki * a2[i0 + i + l];
-          }
-      }
-      return {sum8(s0), sum8(s1), sum8(s2)};
+      return weighted_sums(
+          n, [&](int i0, int len, double* k) { kernel_chunk(x, i0, len, k); }, a0, a1, a2);
     }
 
     // Posterior variance of each component at (t*, x), as
@@ -769,6 +738,31 @@ class GaussianProcess {
   }
 
   // Fixed-order sum of eight partial sums.
+  // sum_i k_i alpha_{c,i} for the three components, the kernel values
+  // produced chunk by chunk by fill(i0, len, k); alpha is zero-padded to a
+  // multiple of 8, and eight lanes per component are added in a fixed order.
+  template <class Fill>
+  static Vec3 weighted_sums(int n, Fill&& fill, const double* a0, const double* a1,
+                            const double* a2) {
+    double s0[8] = {}, s1[8] = {}, s2[8] = {};
+    alignas(64) std::array<double, chunk> k;
+    for (int i0 = 0; i0 < n; i0 += chunk) {
+      const int len = std::min(chunk, n - i0);
+      fill(i0, len, k.data());
+      const int padded = (len + 7) & ~7;  // pad with k = 0
+      for (int i = len; i < padded; ++i)
+        k[i] = 0.0;
+      for (int i = 0; i < padded; i += 8)
+        for (int l = 0; l < 8; ++l) {
+          const double ki = k[i + l];
+          s0[l] += ki * a0[i0 + i + l];
+          s1[l] += ki * a1[i0 + i + l];
+          s2[l] += ki * a2[i0 + i + l];
+        }
+    }
+    return {sum8(s0), sum8(s1), sum8(s2)};
+  }
+
   static double sum8(const double (&s)[8]) noexcept {
     return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
   }
