@@ -1,5 +1,6 @@
 // Benchmarks of the wind field's hot paths (issue: foundation and wind field).
 // Run: build/dev/bench/soaring_bench --benchmark_filter=Wind
+// (BM_FourierWindJets: --benchmark_filter=Jet)
 // Thread count: set OMP_NUM_THREADS (1 for the single-thread figures).
 
 #include <benchmark/benchmark.h>
@@ -28,6 +29,14 @@ std::vector<soaring::Vec3> random_points(std::size_t count, double box, std::uin
   return pts;
 }
 
+// Microseconds per point of a batch of `count` points (per iteration, so
+// iteration-invariant: kIsRate alone would divide by the total of all iterations).
+benchmark::Counter us_per_point(std::size_t count) {
+  return benchmark::Counter(static_cast<double>(count) * 1e-6,
+                            benchmark::Counter::kIsIterationInvariantRate |
+                                benchmark::Counter::kInvert);
+}
+
 void BM_WindPoint(benchmark::State& state) {
   const auto wind = make_wind(static_cast<int>(state.range(0)));
   const auto pts = random_points(64, wind.box_length(), 1);
@@ -50,10 +59,27 @@ void BM_WindBatch(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(count));
-  state.counters["us_per_point"] = benchmark::Counter(
-      static_cast<double>(count) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_point"] = us_per_point(count);
 }
-BENCHMARK(BM_WindBatch)->Arg(20)->Arg(256)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindBatch)->Arg(20)->Arg(80)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+// Wind and spatial Jacobian (WindJet) at N = 64: each point is four
+// pseudo-points of the velocity kernel. Compare with BM_WindPoint (batch 1)
+// and BM_WindBatch (20, 80).
+void BM_FourierWindJets(benchmark::State& state) {
+  const auto wind = make_wind(64);
+  const auto count = static_cast<std::size_t>(state.range(0));
+  const auto pts = random_points(count, wind.box_length(), 2);
+  std::vector<soaring::WindJet> out(count);
+  for (auto _ : state) {
+    wind.jets(pts, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(count));
+  state.counters["us_per_point"] = us_per_point(count);
+}
+BENCHMARK(BM_FourierWindJets)->Arg(1)->Arg(20)->Arg(80)->Unit(benchmark::kMicrosecond);
 
 void BM_WindAdvance(benchmark::State& state) {
   auto wind = make_wind(64);

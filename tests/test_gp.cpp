@@ -846,3 +846,38 @@ TEST_CASE("at_time: staleness, refill, empty window, bad time, threads") {
   for (int th = 0; th < 4; ++th)
     CHECK(mismatches[th] == 0);
 }
+
+TEST_CASE("at_time with a LagCache: the same slices, shared by lag") {
+  // A slice of the table at lag s depends on s only, so slices built through
+  // a cache must give bit-identical predictions to per-sample slices, while
+  // the 20 prediction times of a planner decision (t + (k + 1/2) 0.5 s) on
+  // the 0.5 s sample grid need only M + 19 = 69 distinct lags.
+  WindParams wp;
+  const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wp), 50.0, 40.0);
+  using Gp = GaussianProcess<Tabulated<KolmogorovKernel>>;
+  Gp gp(table);  // M = 50
+  GlidePath path(17);
+  for (int i = 0; i < 80; ++i, path.advance())
+    gp.observe(path.t, path.x, path.random_wind(0.1));
+  const double t0 = path.t - 0.5;
+  Gp::LagCache cache;
+  std::vector<Gp::TimeSlice> cached(20);
+  for (int k = 0; k < 20; ++k) gp.at_time(t0 + (k + 0.5) * 0.5, cached[k], cache);
+  CHECK(cache.size() == 69);
+  const CounterRng rng(8, RngDomain::user);
+  bool same = true;
+  for (int k = 0; k < 20; ++k) {
+    const auto plain = gp.at_time(t0 + (k + 0.5) * 0.5);
+    for (std::uint64_t q = 0; q < 20; ++q) {
+      const Vec3 x = path.x + 4.0 * Vec3{rng.normal(q, 1), rng.normal(q, 2), rng.normal(q, 3)};
+      same = same && plain.predict(x) == cached[k].predict(x);
+    }
+  }
+  CHECK(same);
+  // The lags recur at the next decision: the cache does not grow.
+  gp.observe(path.t, path.x, path.random_wind(0.1));
+  for (int k = 0; k < 20; ++k) gp.at_time(path.t + (k + 0.5) * 0.5, cached[k], cache);
+  CHECK(cache.size() == 69);
+  cache.clear();
+  CHECK(cache.size() == 0);
+}

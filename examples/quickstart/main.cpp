@@ -1,61 +1,120 @@
-// Quickstart: the kinematic turbulence that the gliders fly in.
+// Quickstart: gliders in kinematic turbulence.
 //
-// Builds one N = 64 Fourier-mode wind field (500 m box, 1 m/s per component,
-// tau_c = 32 s), samples it along a straight 10 m/s glide for 100 s, and
-// prints what a glider would feel, in SI units.
+// One N = 64 Fourier-mode wind field (500 m box, 1 m/s per component,
+// tau_c = 32 s) and three kinds of glider flying in it for 100 s:
+//   random   picks its bank moves at random (the lower bound),
+//   full     plans by MCTS knowing the whole current field (the upper bound),
+//   partial  plans by MCTS on a Gaussian process over its own last M samples.
+// Prints each glider's climb rate (slope of altitude) and energy gain (slope
+// of the energy height V^2 / 2g + z), in m/s, fitted after the first fifth
+// of the flight; the study's statistics use 200-500 s (examples/study).
 //
 //   quickstart [--n 64] [--tau-c 32] [--sigma 1] [--seed 1] [--time 100]
+//              [--gliders 2] [--memory 40] [--playouts 10000] [--csv tracks.csv]
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
 
-#include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
+namespace {
+
+double slope(std::span<const soaring::FlightRow> rows, double t0, double t1, bool energy) {
+  std::vector<double> t, y;
+  for (const auto& r : rows) {
+    t.push_back(r.t);
+    y.push_back(energy ? r.energy : r.z);
+  }
+  return soaring::climb_rate(t, y, t0, t1);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"soaring quickstart: sample a turbulent wind field along a glide path"};
-  soaring::WindParams params;
-  params.seed = 1;
+  CLI::App app{"soaring quickstart: random, full- and partial-information gliders in turbulence"};
+  soaring::WindParams wind_params;
+  wind_params.seed = 1;
   double duration = 100.0;
-  app.add_option("--n", params.n, "Fourier modes per axis (even, 4..512)");
-  app.add_option("--tau-c", params.tau_c, "correlation time tau_c [s] (inf: frozen)");
-  app.add_option("--sigma", params.sigma, "per-component RMS wind [m/s]");
-  app.add_option("--seed", params.seed, "random seed");
+  int per_kind = 2;
+  int memory = 40;
+  soaring::MctsParams planner;  // depth 20, 10^4 playouts, C = 0.5
+  std::string csv;
+  app.add_option("--n", wind_params.n, "Fourier modes per axis (even, 4..512)");
+  app.add_option("--tau-c", wind_params.tau_c, "correlation time tau_c [s] (inf: frozen)");
+  app.add_option("--sigma", wind_params.sigma, "per-component RMS wind [m/s]");
+  app.add_option("--seed", wind_params.seed, "random seed (field, starts, planners)");
   app.add_option("--time", duration, "flight time [s]")->check(CLI::PositiveNumber);
+  app.add_option("--gliders", per_kind, "gliders of each kind")->check(CLI::Range(1, 100));
+  app.add_option("--memory", memory, "partial-information memory M (samples, 0.5 s apart)");
+  app.add_option("--playouts", planner.playouts, "MCTS playouts per decision");
+  app.add_option("--depth", planner.depth, "MCTS depth (decisions of 0.5 s)");
+  app.add_option("--csv", csv, "write every glider's track (t, x, y, z, ...) to this CSV");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    soaring::FourierWind wind(params);
-    const soaring::Scales& s = wind.scales();
-    std::printf("wind field: N = %d, box %.0f m, sigma %.2f m/s, tau_c %g s, %zu stored modes\n",
-                params.n, params.box_size, params.sigma, params.tau_c, wind.lattice().size());
+    using namespace soaring;
+    FourierWind wind(wind_params);
+    const Glider glider;
+    GpParams gp;
+    gp.memory = memory;
+    gp.validate();
+    planner.validate();
 
-    // A straight glide at 10 m/s heading north-east from the box centre, the wind
-    // sampled every 0.5 s while the field evolves (exact OU steps).
-    const double dt = 0.5;
-    const soaring::Vec3 start = s.length_to_nd(soaring::Vec3{250.0, 250.0, 250.0});
-    const soaring::Vec3 velocity = s.velocity_to_nd(soaring::Vec3{7.071, 7.071, 0.0});
-    double sum_wz = 0.0, sum_w2 = 0.0, max_up = -1e9;
-    int samples = 0;
-    for (double t = 0.0; t <= duration + 1e-9; t += dt) {
-      const soaring::Vec3 x = start + velocity * s.time_to_nd(t);
-      const soaring::Vec3 w = s.velocity_to_si(wind.velocity(x));
-      sum_wz += w.z;
-      sum_w2 += soaring::norm_squared(w);
-      max_up = std::max(max_up, w.z);
-      ++samples;
-      if (std::fmod(t, 20.0) < 1e-9)
-        std::printf("  t = %5.1f s  x = (%6.1f, %6.1f) m  wind = (%+.3f, %+.3f, %+.3f) m/s\n", t,
-                    s.length_to_si(x.x), s.length_to_si(x.y), w.x, w.y, w.z);
-      wind.advance(s.time_to_nd(dt));
+    FullPredictor full(wind, full_information_params(glider.params(), planner));
+    const PartialKernel table =
+        partial_kernel_table(wind_params, glider.params(), planner, memory);
+    StudyFlight flight(wind, glider);
+    flight.on_decision([&](const FourierWind& f) { full.update(f); });
+    std::vector<std::string> kind;
+    std::uint64_t id = 0;
+    for (int g = 0; g < per_kind; ++g) {
+      // Each trio starts from the same state, so the kinds are compared fairly.
+      const GliderState start = initial_state(glider, wind.box_length(), wind_params.seed, g);
+      flight.add(RandomPilot(glider.params(), wind_params.seed, id++), start);
+      kind.push_back("random");
+      flight.add(FullPilot(full, glider, planner, wind_params.seed, id++), start);
+      kind.push_back("full");
+      flight.add(PartialPilot(PartialPredictor(table, gp), glider, planner, wind_params.seed, id++),
+                 start);
+      kind.push_back("partial M=" + std::to_string(memory));
     }
-    std::printf("along %.0f s of glide: mean updraft %+.3f m/s, strongest %+.3f m/s, "
-                "RMS per component %.3f m/s\n",
-                duration, sum_wz / samples, max_up, std::sqrt(sum_w2 / (3.0 * samples)));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "quickstart: error: %s\n", e.what());
-    return 1;
+
+    std::fprintf(stderr, "quickstart: N = %d, tau_c = %g s, %d gliders, %g s of flight\n",
+                 wind_params.n, wind_params.tau_c, static_cast<int>(flight.size()), duration);
+    const double chunk = 10.0;
+    for (double t = 0.0; t < duration - 1e-9;) {
+      const double step = std::min(chunk, duration - t);
+      flight.run(step);
+      t += step;
+      std::fprintf(stderr, "\r  t = %5.0f / %.0f s", t, duration);
+    }
+    std::fprintf(stderr, "\n");
+
+    const double t0 = duration / 5.0;
+    std::printf("%-8s %-12s %14s %16s %12s\n", "glider", "kind", "climb [m/s]",
+                "energy gain [m/s]", "final z [m]");
+    for (std::size_t i = 0; i < flight.size(); ++i) {
+      const auto rows = flight.track(i);
+      std::printf("%-8zu %-12s %14.3f %16.3f %12.1f\n", i, kind[i].c_str(),
+                  slope(rows, t0, duration, false), slope(rows, t0, duration, true),
+                  rows.back().z);
+    }
+    if (!csv.empty()) {
+      CsvWriter out(csv,
+                    "glider,kind,t_s,x_m,y_m,z_m,bank_deg,energy_m,drag_m,updraft_m,gust_m,"
+                    "wx_mps,wy_mps,wz_mps");
+      for (std::size_t i = 0; i < flight.size(); ++i)
+        for (const auto& r : flight.track(i))
+          out.row(i, kind[i], r.t, r.x, r.y, r.z, r.bank, r.energy, r.drag, r.updraft, r.gust,
+                  r.wx, r.wy, r.wz);
+      out.commit();
+      std::fprintf(stderr, "wrote %s\n", csv.c_str());
+    }
+  } catch (const soaring::invalid_argument& e) {
+    std::fprintf(stderr, "quickstart: %s\n", e.what());
+    return 2;
   }
   return 0;
 }

@@ -8,10 +8,17 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/kernel/kernel.hpp"
+#include "soaring/plan/mcts.hpp"
 #include "soaring/plan/random_policy.hpp"
 #include "soaring/predict/concepts.hpp"
+#include "soaring/predict/full_information.hpp"
 #include "soaring/predict/gaussian_process.hpp"
+#include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
+#include "soaring/sim/csv.hpp"
+#include "soaring/sim/flight.hpp"
+#include "soaring/sim/gliders.hpp"
+#include "soaring/sim/pilots.hpp"
 #include "soaring/sim/statistics.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/diagnostics.hpp"
@@ -20,11 +27,18 @@
 #include "soaring/wind/lattice.hpp"
 #include "soaring/wind/params.hpp"
 #include "soaring/wind/spectrum.hpp"
+#include "soaring/wind/thermal.hpp"
 
 namespace soaring {
 static_assert(WindField<FourierWind>, "FourierWind must model WindField");
 static_assert(WindField<UniformWind>, "UniformWind must model WindField");
 static_assert(Predictor<NoInformation>, "NoInformation must model Predictor");
+static_assert(Predictor<KnownWind<Thermal>>, "KnownWind must model Predictor");
+static_assert(WindFieldWithJets<Thermal>, "Thermal must model WindFieldWithJets");
+static_assert(Dynamics<Glider>, "Glider must model Dynamics");
+static_assert(Pilot<RandomPilot>, "RandomPilot must model Pilot");
+static_assert(Pilot<MctsPilot<NoInformation>>, "MctsPilot must model Pilot");
+static_assert(Pilot<SharedMctsPilot<NoInformation>>, "SharedMctsPilot must model Pilot");
 static_assert(Kernel<KolmogorovKernel>, "KolmogorovKernel must model Kernel");
 static_assert(Kernel<LatticeKernel>, "LatticeKernel must model Kernel");
 static_assert(Kernel<SquaredExponentialKernel>, "SquaredExponentialKernel must model Kernel");

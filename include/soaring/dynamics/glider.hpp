@@ -106,6 +106,15 @@ class Glider {
 
   // du/dt at ground velocity u in wind w with bank mu (SPEC 2).
   [[nodiscard]] Vec3 acceleration(const Vec3& u, const Vec3& w, double bank) const noexcept {
+    return acceleration(u, w, std::cos(bank), std::sin(bank));
+  }
+  // The same with cos(bank) and sin(bank) given (the planner tabulates them;
+  // forced inline: it is the planner's inner loop, four calls per segment).
+#if defined(__GNUC__)
+  [[gnu::always_inline]]
+#endif
+  [[nodiscard]] inline Vec3 acceleration(const Vec3& u, const Vec3& w, double cos_bank,
+                                  double sin_bank) const noexcept {
     const Vec3 v = u - w;
     const double vh2 = v.x * v.x + v.y * v.y;
     const double speed2 = vh2 + v.z * v.z;
@@ -113,11 +122,13 @@ class Glider {
     // A purely vertical airspeed has no vertical plane through v; it never
     // occurs in flight, and the tiny floor only keeps the formula finite.
     const double vh = std::sqrt(std::max(vh2, 1e-300));
-    const double cm = std::cos(bank), sm = std::sin(bank);
-    const double up = cm / (vh * speed);
-    const double side = sm / vh;
-    const Vec3 lift_dir{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
-    return lift_dir * (cl_ * speed2) - v * (cd_ * speed) - Vec3{0.0, 0.0, 1.0};
+    // c_L V^2 L_hat with the factors of n_up (1 / (v_h V)) and n_side (1 / v_h)
+    // folded into one division (the planner's inner loop).
+    const double a = cl_ * speed / vh;
+    const double up = a * cos_bank;            // c_L V^2 cos(mu) / (v_h V)
+    const double side = a * speed * sin_bank;  // c_L V^2 sin(mu) / v_h
+    const Vec3 lift{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
+    return lift - v * (cd_ * speed) - Vec3{0.0, 0.0, 1.0};
   }
 
   // eps = V^2 / 2 + z in wind w.

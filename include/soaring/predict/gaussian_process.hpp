@@ -73,6 +73,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <span>
 #include <string>
@@ -398,6 +399,44 @@ class GaussianProcess {
   // Threads: all const members are safe to call concurrently; predict() and
   // variance() allocate nothing. Construction at M = 50 with a 128-cell
   // table: M slices of 4 x 128 doubles (~200 KB).
+  // Table slices by lag, shared by many TimeSlices. A slice of the kernel
+  // table at lag s depends on the kernel and s only, not on the samples, and
+  // a planner's prediction times and the sample times lie on one 0.5 s grid:
+  // the 20 slices of a decision at M = 50 need 69 distinct lags instead of
+  // 1000 per-sample slices (276 KB instead of 4 MB: they stay in L2).
+  // Use: at_time(t, slice, cache). The cache may be kept across observe()
+  // and across decisions (the lags recur); clear() it before it grows too
+  // large, which invalidates the TimeSlices built with it. Only the raw-slice
+  // path (Tabulated kernels) uses it; other kernels ignore it. Not
+  // thread-safe: one cache per planner.
+  class LagCache {
+   public:
+    [[nodiscard]] std::size_t size() const noexcept { return used_; }
+    void clear() noexcept { used_ = 0; }
+
+   private:
+    friend class GaussianProcess;
+    using slice_type = typename detail::gp_slice_type<K>::type;
+    template <class Kern>
+    const slice_type* find_or_make(const Kern& kernel, double lag) {
+      for (std::size_t i = 0; i < used_; ++i)
+        if (lags_[i] == lag) return &slices_[i];
+      if (used_ == slices_.size()) {
+        slices_.emplace_back();  // a deque: earlier entries stay in place
+        lags_.push_back(0.0);
+      }
+      lags_[used_] = lag;
+      if constexpr (requires(slice_type& sl) { kernel.time_slice(lag, sl); })
+        kernel.time_slice(lag, slices_[used_]);
+      else
+        slices_[used_] = kernel.time_slice(lag);
+      return &slices_[used_++];
+    }
+    std::deque<slice_type> slices_;
+    std::vector<double> lags_;
+    std::size_t used_ = 0;
+  };
+
   class TimeSlice {
    public:
     using slice_type = typename detail::gp_slice_type<K>::type;
@@ -454,7 +493,7 @@ class GaussianProcess {
    private:
     friend class GaussianProcess;
 
-    void assign(const GaussianProcess& gp, double t) {
+    void assign(const GaussianProcess& gp, double t, LagCache* cache = nullptr) {
       if (!std::isfinite(t))
         detail::throw_invalid("GaussianProcess::at_time t_star", t, "a finite number");
       const int n = gp.size_;
@@ -484,6 +523,12 @@ class GaussianProcess {
       }
       use_slice_.assign(static_cast<std::size_t>(n), 0);
       unsliced_ = n;
+      if constexpr (raw) {
+        if (cache != nullptr) {
+          assign_cached(gp, *cache);
+          return;
+        }
+      }
       if constexpr (tabulated) {
         const double t_max = static_cast<double>(gp.kernel_.t_max());
         if (slices_.size() < static_cast<std::size_t>(n))
@@ -518,6 +563,33 @@ class GaussianProcess {
         if (unsliced_ == n)
           r_max_ = -1.0;  // every lookup takes the kernel path
       }
+    }
+
+    // The raw-slice setup with the slices taken from (or added to) a cache.
+    void assign_cached(const GaussianProcess& gp, LagCache& cache) {
+      const int n = n_;
+      const double t_max = static_cast<double>(gp.kernel_.t_max());
+      const double* lag = soa_.data() + 6 * static_cast<std::size_t>(padded_);
+      base_.assign(static_cast<std::size_t>(n), nullptr);
+      cells_ = 1;
+      const slice_type* any = nullptr;
+      for (int i = 0; i < n; ++i) {
+        if (!(lag[i] <= t_max)) continue;
+        use_slice_[i] = 1;
+        --unsliced_;
+        const slice_type* sl = cache.find_or_make(gp.kernel_, lag[i]);
+        base_[i] = sl->coefficients().data();
+        any = sl;
+      }
+      if (any != nullptr) {
+        r_max_ = static_cast<double>(any->r_max());
+        r_scale_ = static_cast<double>(any->r_scale());
+        cells_ = static_cast<int>(any->cells());
+      }
+      if (unsliced_ > 0) zeros_.assign(4 * static_cast<std::size_t>(cells_), 0.0);
+      for (int i = 0; i < n; ++i)
+        if (!use_slice_[i]) base_[i] = zeros_.data();
+      if (unsliced_ == n) r_max_ = -1.0;  // every lookup takes the kernel path
     }
 
     // out[i] = K(|x - x_{i0+i}|, lag_{i0+i}) for i < len <= chunk.
@@ -606,6 +678,10 @@ class GaussianProcess {
     return s;
   }
   void at_time(double t_star, TimeSlice& out) const { out.assign(*this, t_star); }
+  // The same with the table slices shared through `cache` (see LagCache).
+  void at_time(double t_star, TimeSlice& out, LagCache& cache) const {
+    out.assign(*this, t_star, &cache);
+  }
 
   // ---- window and diagnostics ----
 

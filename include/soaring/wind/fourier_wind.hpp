@@ -11,8 +11,13 @@
 // non-dimensional units of WindParams::scales (positions in l_c, velocities
 // in v_c, times in t_c). Use Scales to convert.
 //
+// Spatial Jacobian (jet() / jets()): d/dx_a of exp(i k_n . x) is i k_{n,a}
+// times it, one weight per axis phase row, so each point is summed as four
+// pseudo-points by the same kernel (ordinary phases; then the x, y or z phase
+// row times i 2 pi n_a / L). jet(x).wind is bit-identical to velocity(x).
+//
 // Threading: const member functions may be called from many threads at once.
-// With OpenMP, velocity() / velocities() / advance() split the modes into
+// With OpenMP, velocity() / velocities() / jets() / advance() split the modes into
 // fixed slices of planes and reduce the slices in a fixed order, so results
 // are bit-identical for any thread count (inside an enclosing parallel region
 // they run serially).
@@ -31,6 +36,7 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/core/random.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/wind/concepts.hpp"
 #include "soaring/wind/params.hpp"
 #include "soaring/wind/spectrum.hpp"
 
@@ -122,6 +128,23 @@ class FourierWind {
     evaluate(points, out);
   }
 
+  // Wind and spatial Jacobian at x (jet.dx = d w / d x, ...); jet(x).wind is
+  // bit-identical to velocity(x). Costs about as much as velocities() of four
+  // points.
+  [[nodiscard]] WindJet jet(const Vec3& x) const {
+    WindJet out;
+    evaluate_jets(std::span<const Vec3>(&x, 1), std::span<WindJet>(&out, 1));
+    return out;
+  }
+
+  // Jets at many points; out[i] equals jet(points[i]) bit for bit.
+  void jets(std::span<const Vec3> points, std::span<WindJet> out) const {
+    if (out.size() != points.size())
+      detail::throw_invalid("FourierWind::jets out.size()", out.size(),
+                            "equal to points.size() = " + detail::to_text(points.size()));
+    evaluate_jets(points, out);
+  }
+
   // Advances every mode by the exact Ornstein-Uhlenbeck transition over dt
   // (valid for any dt > 0). Noise for step s is keyed by (seed, s, mode).
   void advance(double dt) {
@@ -140,6 +163,23 @@ class FourierWind {
       const auto [begin, end] = slice_range(s);
       ou_update(rng, step, begin, end);
     }
+  }
+
+  // Multiplies every mode with |n|^2 = q by factor[q] (one real factor per
+  // shell, e.g. exp(-s / tau_q) for the conditional mean s ahead). The time
+  // and step count are unchanged. factor.size() must exceed the largest |n|^2.
+  void scale_modes(std::span<const double> factor) {
+    const auto need = static_cast<std::size_t>(spectrum_.max_n2()) + 1;
+    if (factor.size() < need)
+      detail::throw_invalid("FourierWind::scale_modes factor.size()", factor.size(),
+                            ">= max |n|^2 + 1 = " + detail::to_text(need));
+    const std::size_t size = n2_.size();
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t m = 0; m < size; ++m) {
+        const double f = factor[n2_[m]];
+        re_[c][m] *= f;
+        im_[c][m] *= f;
+      }
   }
 
   // Current time (non-dimensional) and number of advance() calls so far.
@@ -194,6 +234,9 @@ class FourierWind {
  private:
   static constexpr int tile = 8;         // points per tile of phases
   static constexpr int super_tile = 32;  // points per pass: phases + a mode slice stay in L2
+  // A jet is four pseudo-points (wind, d/dx, d/dy, d/dz) of one point.
+  static constexpr int jet_slots = 4;
+  static constexpr int jet_points_per_pass = super_tile / jet_slots;
   // Mode-point products below which evaluation runs on the calling thread.
   static constexpr std::size_t parallel_min_work = std::size_t{1} << 20;
 
@@ -288,13 +331,18 @@ class FourierWind {
     TilePhases phases;
     std::vector<double> partial;
   };
+  // Per-thread scratch shared by evaluate() and evaluate_jets(), reused across
+  // calls: no allocation once warm.
+  [[nodiscard]] static Scratch& thread_scratch() noexcept {
+    static thread_local Scratch scratch;
+    return scratch;
+  }
 
   void evaluate(std::span<const Vec3> points, std::span<Vec3> out) const {
     const std::size_t count = points.size();
     if (count == 0) return;
     const int slices = slice_count();
-    // Per-thread scratch, reused across calls: no allocation once warm.
-    static thread_local Scratch scratch;
+    Scratch& scratch = thread_scratch();
     std::vector<double>& partial = scratch.partial;  // [slice][point][3]
     TilePhases& ph = scratch.phases;
     for (std::size_t p0 = 0; p0 < count; p0 += super_tile) {
@@ -332,26 +380,115 @@ class FourierWind {
   }
 
   void compute_phases(std::span<const Vec3> pts, std::size_t tiles, TilePhases& ph) const {
-    const int row = lattice_.row(), rows = lattice_.rows(), planes = lattice_.planes();
-    const int k = lattice_.kmax();
     const std::size_t slots = tiles * tile;
-    ph.xr.assign(slots * row, 0.0);  // padding entries stay 0 (dead modes)
+    clear_phases(slots, ph);
+    for (std::size_t g = 0; g < slots; ++g) {
+      // Tail slots repeat the last point; their sums are discarded.
+      point_phases(pts[std::min(g, pts.size() - 1)], g, ph);
+    }
+  }
+
+  // Zeroed phase rows for `slots` pseudo-points; padding entries stay 0 (dead modes).
+  void clear_phases(std::size_t slots, TilePhases& ph) const {
+    const int row = lattice_.row(), rows = lattice_.rows(), zstride = 2 * lattice_.kmax() + 1;
+    ph.xr.assign(slots * row, 0.0);
     ph.xi.assign(slots * row, 0.0);
     ph.yr.assign(slots * rows, 0.0);
     ph.yi.assign(slots * rows, 0.0);
-    ph.zr.assign(slots * (2 * k + 1), 0.0);
-    ph.zi.assign(slots * (2 * k + 1), 0.0);
+    ph.zr.assign(slots * zstride, 0.0);
+    ph.zi.assign(slots * zstride, 0.0);
+  }
+
+  // Phase rows exp(i 2 pi n_a x_a / L), n_a in [-K, K], of point x into slot g.
+  void point_phases(const Vec3& x, std::size_t g, TilePhases& ph) const {
+    const int row = lattice_.row(), rows = lattice_.rows();
+    const int k = lattice_.kmax();
     const double base = 2.0 * std::numbers::pi / box_;
-    for (std::size_t g = 0; g < slots; ++g) {
-      // Tail slots repeat the last point; their sums are discarded.
-      const Vec3& x = pts[std::min(g, pts.size() - 1)];
-      const auto reduce = [this](double v) { return v - box_ * std::floor(v / box_); };
-      detail::phase_row(base * reduce(x.x), k, &ph.xr[g * row], &ph.xi[g * row]);
-      detail::phase_row(base * reduce(x.y), k, &ph.yr[g * rows], &ph.yi[g * rows]);
-      detail::phase_row(base * reduce(x.z), k, &ph.zr[g * (2 * k + 1)],
-                        &ph.zi[g * (2 * k + 1)]);
+    const auto reduce = [this](double v) { return v - box_ * std::floor(v / box_); };
+    detail::phase_row(base * reduce(x.x), k, &ph.xr[g * row], &ph.xi[g * row]);
+    detail::phase_row(base * reduce(x.y), k, &ph.yr[g * rows], &ph.yi[g * rows]);
+    detail::phase_row(base * reduce(x.z), k, &ph.zr[g * (2 * k + 1)], &ph.zi[g * (2 * k + 1)]);
+  }
+
+  // Jet phases of pts: slot 4p holds point p's phases, slots 4p + 1 + a the
+  // same with axis a's row multiplied by i 2 pi n_a / L (d/dx_a of exp(i k.x)).
+  void compute_jet_phases(std::span<const Vec3> pts, TilePhases& ph) const {
+    const int row = lattice_.row(), rows = lattice_.rows();
+    const int k = lattice_.kmax(), zstride = 2 * k + 1;
+    const double base = 2.0 * std::numbers::pi / box_;
+    clear_phases(pts.size() * jet_slots, ph);
+    // Row of `len` = 2K + 1 entries at slot `from` copied to slot `to`, or
+    // multiplied by i base n (n = m - K) when `derive`.
+    const auto row_to = [k, base](std::vector<double>& re, std::vector<double>& im,
+                                  std::size_t stride, std::size_t from, std::size_t to,
+                                  bool derive) {
+      const double* fr = &re[from * stride];
+      const double* fi = &im[from * stride];
+      double* tr = &re[to * stride];
+      double* ti = &im[to * stride];
+      for (int m = 0; m <= 2 * k; ++m) {
+        if (derive) {
+          const double wgt = base * (m - k);
+          tr[m] = -wgt * fi[m];
+          ti[m] = wgt * fr[m];
+        } else {
+          tr[m] = fr[m];
+          ti[m] = fi[m];
+        }
+      }
+    };
+    for (std::size_t p = 0; p < pts.size(); ++p) {
+      const std::size_t g = p * jet_slots;
+      point_phases(pts[p], g, ph);
+      for (std::size_t a = 0; a < 3; ++a) {
+        row_to(ph.xr, ph.xi, row, g, g + 1 + a, a == 0);
+        row_to(ph.yr, ph.yi, rows, g, g + 1 + a, a == 1);
+        row_to(ph.zr, ph.zi, zstride, g, g + 1 + a, a == 2);
+      }
     }
-    (void)planes;
+  }
+
+  // Jets: every point is four pseudo-points summed by sum_points<4>, with the
+  // slice partials reduced in slice order exactly as evaluate() does, so the
+  // wind slot reproduces velocity() bit for bit, for any thread count.
+  void evaluate_jets(std::span<const Vec3> points, std::span<WindJet> out) const {
+    const std::size_t count = points.size();
+    if (count == 0) return;
+    const int slices = slice_count();
+    Scratch& scratch = thread_scratch();
+    std::vector<double>& partial = scratch.partial;  // [slice][slot][3]
+    TilePhases& ph = scratch.phases;
+    for (std::size_t p0 = 0; p0 < count; p0 += jet_points_per_pass) {
+      const std::size_t pn = std::min<std::size_t>(jet_points_per_pass, count - p0);
+      const std::size_t slots = pn * jet_slots;
+      partial.assign(static_cast<std::size_t>(slices) * slots * 3, 0.0);
+      compute_jet_phases(points.subspan(p0, pn), ph);
+      const bool fork = parallel_ok() && slots * lattice_.size() >= parallel_min_work;
+      (void)fork;  // unused without OpenMP
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (fork)
+#endif
+      for (int s = 0; s < slices; ++s) {
+        const auto [zb, ze] = slice_range(s);
+        for (std::size_t p = 0; p < pn; ++p) {
+          double acc[jet_slots][3];
+          sum_points<jet_slots>(ph, p * jet_slots, zb, ze, acc);
+          for (int j = 0; j < jet_slots; ++j)
+            for (int c = 0; c < 3; ++c) partial[(s * slots + p * jet_slots + j) * 3 + c] = acc[j][c];
+        }
+      }
+      for (std::size_t p = 0; p < pn; ++p) {
+        Vec3 v[jet_slots];
+        for (int j = 0; j < jet_slots; ++j) {
+          const std::size_t slot = p * jet_slots + j;
+          double w[3] = {0.0, 0.0, 0.0};
+          for (int s = 0; s < slices; ++s)
+            for (int c = 0; c < 3; ++c) w[c] += partial[(s * slots + slot) * 3 + c];
+          v[j] = Vec3{2.0 * w[0], 2.0 * w[1], 2.0 * w[2]};
+        }
+        out[p0 + p] = WindJet{v[0], v[1], v[2], v[3]};
+      }
+    }
   }
 
   // Sum over planes [zb, ze) of Re(c_n e^{i k.x}) for G points (slots
@@ -437,5 +574,7 @@ class FourierWind {
   double table_dt_ = 0.0;
   std::vector<double> decay_, kick_;
 };
+
+static_assert(WindFieldWithJets<FourierWind>, "FourierWind must model WindFieldWithJets");
 
 }  // namespace soaring

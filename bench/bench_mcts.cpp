@@ -1,0 +1,109 @@
+// Benchmarks of one planning decision (SPEC 6, issue targets: <= 50 ms, stretch
+// <= 10 ms per decision with the GP at M = 50, depth 20, 10^4 playouts, one
+// thread). Run:
+//   OMP_NUM_THREADS=1 build/release/bench/soaring_bench --benchmark_filter=Mcts
+//
+// The GP holds 50 samples of the true N = 64 wind taken every 0.5 s along a
+// 25 s glide; the decision is planned from the glide's end, as in flight.
+// Counters: playouts per second, predictions per decision (new segments).
+
+// First, so that Eigen is first included under the GP header's suppression
+// of GCC 12's false AVX-512 warnings (see the header).
+#include <soaring/predict/gaussian_process.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <soaring/soaring.hpp>
+
+#include <cstdint>
+
+namespace {
+
+using Table = soaring::Tabulated<soaring::KolmogorovKernel>;
+using Gp = soaring::GaussianProcess<Table>;
+
+struct Scene {
+  soaring::FourierWind wind;
+  Table table;
+  Gp gp;
+  soaring::GliderState state;
+  double t = 0.0;
+};
+
+const Scene& scene() {
+  static const Scene s = [] {
+    soaring::WindParams p;  // N = 64, tau_c = 32 s, sigma = 1 m/s
+    p.seed = 11;
+    soaring::FourierWind wind(p);
+    Table table(soaring::KolmogorovKernel(p), 60.0, 40.0);
+    soaring::GpParams gp_params;  // M = 50
+    Gp gp(table, gp_params);
+    soaring::GliderState s{{10.0, 20.0, 25.0}, {1.0, 0.0, 0.0}, 0.0};
+    double t = 0.0;
+    for (int k = 0; k < 50; ++k) {
+      gp.observe(t, s.position, wind.velocity(s.position));
+      s.position += s.velocity * 0.5;
+      t += 0.5;
+    }
+    s.position -= s.velocity * 0.5;  // the glider is where it took the last sample
+    t -= 0.5;
+    return Scene{std::move(wind), std::move(table), std::move(gp), s, t};
+  }();
+  return s;
+}
+
+template <class P>
+void run_decisions(benchmark::State& state, const P& predictor, soaring::MctsParams params) {
+  const Scene& sc = scene();
+  const soaring::Glider glider;
+  soaring::Mcts<P> mcts(glider, params, 1, 0);
+  std::uint64_t k = 0;
+  soaring::MctsDecision d{};
+  for (auto _ : state) {
+    d = mcts.decide(sc.state, predictor, sc.t, k++);
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["playouts_per_s"] = benchmark::Counter(
+      static_cast<double>(params.playouts) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+  state.counters["nodes"] = d.nodes;
+}
+
+void BM_MctsDecisionGp(benchmark::State& state) {
+  soaring::MctsParams p;  // depth 20, 10^4 playouts, C = 0.5
+  p.playouts = static_cast<int>(state.range(0));
+  run_decisions(state, scene().gp, p);
+}
+BENCHMARK(BM_MctsDecisionGp)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// Fine planning (10 RK4 steps per segment, the GP at every stage), the
+// reference the coarse default is measured against (docs/planning.md).
+void BM_MctsDecisionGpFine(benchmark::State& state) {
+  soaring::MctsParams p;
+  p.playouts = static_cast<int>(state.range(0));
+  p.segment_steps = 10;
+  p.wind_sampling = soaring::WindSampling::per_stage;
+  run_decisions(state, scene().gp, p);
+}
+BENCHMARK(BM_MctsDecisionGpFine)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The full-information predictor of the same field (per-mode decay, 128^3
+// tricubic lattice with 4 time nodes; update() is not timed here, see
+// bench_full_information.cpp).
+void BM_MctsDecisionFull(benchmark::State& state) {
+  static const soaring::FullPredictor full(scene().wind);
+  soaring::MctsParams p;
+  p.playouts = static_cast<int>(state.range(0));
+  run_decisions(state, full, p);
+}
+BENCHMARK(BM_MctsDecisionFull)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// The planner alone: a zero-wind predictor.
+void BM_MctsDecisionNoInformation(benchmark::State& state) {
+  soaring::MctsParams p;
+  p.playouts = static_cast<int>(state.range(0));
+  run_decisions(state, soaring::NoInformation{}, p);
+}
+BENCHMARK(BM_MctsDecisionNoInformation)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -1,0 +1,59 @@
+#pragma once
+// The study's three gliders as ready-made types (SPEC 5 and 7):
+//
+//   random               RandomPilot: uniformly random bank moves;
+//   full information     FullPilot = SharedMctsPilot<FullInformation<FourierWind>>:
+//                        MCTS on the exact conditional mean of the current
+//                        field (per-mode decay), one predictor per field shared
+//                        by its gliders and refreshed at every decision;
+//   partial information  PartialPilot = MctsPilot<GaussianProcess<Tabulated<KolmogorovKernel>>>:
+//                        MCTS on a Gaussian process over the glider's own last
+//                        M samples, with the paper's Kolmogorov kernel.
+//
+// StudyFlight flies any mix of them in one FourierWind. The kernel table
+// covers the lags and distances a planner asks for (partial_kernel_table).
+
+#include <algorithm>
+#include <cmath>
+
+#include "soaring/kernel/kolmogorov.hpp"
+#include "soaring/kernel/tabulated.hpp"
+#include "soaring/plan/mcts.hpp"
+#include "soaring/predict/full_information.hpp"
+#include "soaring/predict/gaussian_process.hpp"
+#include "soaring/sim/flight.hpp"
+#include "soaring/sim/pilots.hpp"
+#include "soaring/wind/fourier_wind.hpp"
+
+namespace soaring {
+
+using PartialKernel = Tabulated<KolmogorovKernel>;
+using PartialPredictor = GaussianProcess<PartialKernel>;
+using FullPredictor = FullInformation<FourierWind, ModeDecay>;
+using PartialPilot = MctsPilot<PartialPredictor>;
+using FullPilot = SharedMctsPilot<FullPredictor>;
+using StudyFlight = Flight<FourierWind, RandomPilot, FullPilot, PartialPilot>;
+
+// The paper's kernel, tabulated over the distances and lags a planner meets:
+// r up to the half box diagonal (beyond it the kernel is ~0; lookups there
+// fall back to the quadrature and are counted), t up to the memory span plus
+// the planning horizon plus one interval.
+inline PartialKernel partial_kernel_table(const WindParams& wind, const GliderParams& glider,
+                                          const MctsParams& planner, int memory,
+                                          double sample_interval = 0.5) {
+  const Scales& sc = wind.scales;
+  const double r_max = sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0;
+  const double t_max = sc.time_to_nd(memory * sample_interval +
+                                     (planner.depth + 1) * glider.decision_interval);
+  return PartialKernel(KolmogorovKernel(wind), r_max, t_max);
+}
+
+// A full-information predictor whose horizon covers the planner's.
+inline FullInformationParams full_information_params(const GliderParams& glider,
+                                                     const MctsParams& planner) {
+  FullInformationParams p;
+  p.horizon = std::max(p.horizon, (planner.depth + 1) * glider.decision_interval);
+  return p;
+}
+
+}  // namespace soaring
