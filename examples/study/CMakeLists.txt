@@ -1,0 +1,72 @@
+# The study driver (SPEC 7, docs: the header of main.cpp and --help).
+#   study      one process (OpenMP over the gliders of a task); always built;
+#   study_mpi  the same source under MPI (tasks spread over the ranks with
+#              dynamic load balancing); built when MPI is found.
+soaring_add_example(study SOURCES main.cpp)
+soaring_add_example(study_mpi SOURCES main.cpp MPI)
+
+if(NOT SOARING_BUILD_TESTS)
+  return()
+endif()
+
+# ---------------------------------------------------------------------------
+# Program-level tests (label "study"), driven by study_test.cmake. A tiny
+# sweep: N = 8, 2 tau_c x (random, partial x 2 memories, full) x 2 fields =
+# 16 tasks of 2 gliders, 12 s of flight with the fit window 4-12 s, 50
+# playouts of depth 4: a few seconds per run.
+# ---------------------------------------------------------------------------
+set(_study_tiny
+  --n 8 --gliders 2 --fields 2 --duration 12 --t0 4 --t1 12 --playouts 50 --depth 4
+  --tau-c 16,inf --memory 2,5 --kinds random,partial,full --seed 3 --threads 1)
+# ';' would split the add_test() argument: pass the lists '|'-separated.
+string(REPLACE ";" "|" _study_tiny_arg "${_study_tiny}")
+set(_study_script "${CMAKE_CURRENT_SOURCE_DIR}/study_test.cmake")
+set(_study_work "${CMAKE_CURRENT_BINARY_DIR}/test_runs")
+
+# (a) A sweep run once vs. the same sweep stopped after 2 tasks and resumed:
+# identical summary, gliders and tables bytes; each task run exactly once.
+add_test(NAME study.resume
+  COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/resume" -P "${_study_script}")
+set_tests_properties(study.resume PROPERTIES LABELS study TIMEOUT 300)
+
+# (b) With MPI: 2 ranks give the 1-process files byte for byte (also after a
+# --stop-after / --resume cycle under MPI).
+find_package(MPI QUIET COMPONENTS CXX)
+if(TARGET study_mpi AND MPIEXEC_EXECUTABLE)
+  string(REPLACE ";" "|" _study_mpi_pre "${MPIEXEC_PREFLAGS}")
+  add_test(NAME study.mpi
+    COMMAND "${CMAKE_COMMAND}" -DMODE=mpi "-DSTUDY=$<TARGET_FILE:study>"
+      "-DSTUDY_MPI=$<TARGET_FILE:study_mpi>" "-DMPIEXEC=${MPIEXEC_EXECUTABLE}"
+      "-DNP_FLAG=${MPIEXEC_NUMPROC_FLAG}" "-DMPI_PREFLAGS=${_study_mpi_pre}"
+      "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/mpi" -P "${_study_script}")
+  set_tests_properties(study.mpi PROPERTIES
+    LABELS study TIMEOUT 300 PROCESSORS 2
+    # OpenMPI refuses root (CI) unless told; 2 ranks on any core count.
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()
+
+# (c) Bad configurations: exit code 2, a message naming the key, no task run.
+#   name            expected key   arguments ('|'-separated; CONFIG: the config file's lines)
+set(_study_bad_cases
+  "unknown_config_key|bogus-key|CONFIG=fields = 2|CONFIG=bogus-key = 3"
+  "fields_zero|fields|--fields|0"
+  "gliders_negative|gliders|--gliders|-1"
+  "memory_empty|memory|--memory="
+  "memory_empty_in_config|memory|CONFIG=memory = []"
+  "preset_unknown|preset|--preset|nonsense"
+  "out_unwritable|out|--out|/proc/forbidden"
+  "duration_zero|duration|--duration|0"
+  "tau_c_word|tau-c|--tau-c|16,soon"
+  "kinds_unknown|kinds|--kinds|random,greedy"
+  "fit_window_outside|t1|--t1|20")
+foreach(_case IN LISTS _study_bad_cases)
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(POP_FRONT _parts _name _key)
+  string(REPLACE ";" "|" _bad_args "${_parts}")
+  add_test(NAME study.bad.${_name}
+    COMMAND "${CMAKE_COMMAND}" -DMODE=bad "-DSTUDY=$<TARGET_FILE:study>"
+      "-DARGS=${_study_tiny_arg}" "-DBAD_ARGS=${_bad_args}" "-DKEY=${_key}"
+      "-DWORK_DIR=${_study_work}/bad_${_name}" -P "${_study_script}")
+  set_tests_properties(study.bad.${_name} PROPERTIES LABELS study TIMEOUT 60)
+endforeach()

@@ -1,0 +1,419 @@
+// study: the experiment of the study (SPEC 7), one configuration or a sweep.
+//
+// A sweep is tau_c list x (random, partial information x memory list, full
+// information), each configuration flown in F independent fields with G
+// gliders each. The work is split into independent (configuration, field)
+// tasks (soaring/sim/study.hpp); each finished task is two files under
+// <out>/tasks/, written atomically, so an interrupted sweep continues with
+// --resume and never loses, corrupts or repeats a finished task. At the end
+// the summary (<out>/summary.csv, gliders.csv) and the study's two tables
+// (<out>/tables.md, also printed on stdout) are built from the task files in
+// task order: the same bytes however the tasks were run.
+//
+//   study --preset reference --fields 2 --gliders 4 --out run1
+//   study --config run.toml --resume
+//   mpirun -n 4 study_mpi --config run.toml            (built when MPI is found)
+//
+// Exit codes: 0 done, 1 a task failed, 2 bad configuration (nothing was
+// run), 3 stopped by --stop-after (continue with --resume).
+
+#include <CLI/CLI.hpp>
+#include <soaring/soaring.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#if defined(SOARING_HAVE_MPI)
+// The C API only (the deprecated C++ bindings do not compile warning-free).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+namespace {
+
+constexpr int exit_failure = 1;
+constexpr int exit_config = 2;
+constexpr int exit_stopped = 3;
+
+// The processes of a run: MPI ranks, or this process alone.
+class Ranks {
+ public:
+  Ranks(int& argc, char**& argv) {
+#if defined(SOARING_HAVE_MPI)
+    int provided = 0;
+    // OpenMP threads run inside tasks; only the main thread calls MPI.
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+#else
+    (void)argc;
+    (void)argv;
+#endif
+  }
+  ~Ranks() {
+#if defined(SOARING_HAVE_MPI)
+    MPI_Finalize();
+#endif
+  }
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+
+  [[nodiscard]] int rank() const noexcept {
+    return rank_;
+  }
+  [[nodiscard]] int size() const noexcept {
+    return size_;
+  }
+  [[nodiscard]] bool root() const noexcept {
+    return rank_ == 0;
+  }
+
+  void barrier() const {
+#if defined(SOARING_HAVE_MPI)
+    MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  }
+  // Rank 0's values, on every rank.
+  void broadcast(std::vector<std::int64_t>& v) const {
+#if defined(SOARING_HAVE_MPI)
+    std::int64_t n = static_cast<std::int64_t>(v.size());
+    MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+    v.resize(static_cast<std::size_t>(n));
+    if (n > 0)
+      MPI_Bcast(v.data(), static_cast<int>(n), MPI_INT64_T, 0, MPI_COMM_WORLD);
+#else
+    (void)v;
+#endif
+  }
+  // True on every rank if it is true on any.
+  [[nodiscard]] bool any(bool flag) const {
+#if defined(SOARING_HAVE_MPI)
+    int in = flag ? 1 : 0, out = 0;
+    MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return out != 0;
+#else
+    return flag;
+#endif
+  }
+  [[noreturn]] void abort(int code) const {
+#if defined(SOARING_HAVE_MPI)
+    if (size_ > 1)
+      MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+    std::exit(code);
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// Counters shared by all ranks, without a coordinator process: [0] the next
+// task to claim, [1] the tasks finished. Under MPI they live in a one-sided
+// window on rank 0 and are incremented with MPI_Fetch_and_op (atomic), so
+// every rank takes the next unclaimed task when it is free (dynamic load
+// balancing: tasks of different kinds take very different times).
+class Counters {
+ public:
+  explicit Counters(const Ranks& ranks) {
+#if defined(SOARING_HAVE_MPI)
+    const MPI_Aint bytes = ranks.root() ? static_cast<MPI_Aint>(sizeof values_) : 0;
+    MPI_Win_create(values_, bytes, sizeof(std::int64_t), MPI_INFO_NULL, MPI_COMM_WORLD, &win_);
+    MPI_Win_lock_all(0, win_);
+#else
+    (void)ranks;
+#endif
+  }
+  ~Counters() {
+#if defined(SOARING_HAVE_MPI)
+    MPI_Win_unlock_all(win_);
+    MPI_Win_free(&win_);
+#endif
+  }
+  Counters(const Counters&) = delete;
+  Counters& operator=(const Counters&) = delete;
+
+  // Adds one to counter `which`; returns its previous value.
+  std::int64_t fetch_increment(int which) {
+#if defined(SOARING_HAVE_MPI)
+    const std::int64_t one = 1;
+    std::int64_t previous = 0;
+    MPI_Fetch_and_op(&one, &previous, MPI_INT64_T, 0, which, MPI_SUM, win_);
+    MPI_Win_flush(0, win_);
+    return previous;
+#else
+    return values_[which]++;
+#endif
+  }
+
+ private:
+  std::int64_t values_[2] = {0, 0};
+#if defined(SOARING_HAVE_MPI)
+  MPI_Win win_{};
+#endif
+};
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0)
+    return "?";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace soaring;
+  Ranks ranks(argc, argv);
+
+  CLI::App app{
+      "study: the experiment of the soaring study (SPEC 7), one configuration or a sweep.\n"
+      "Tasks (configuration, field) are written to <out>/tasks/ as they finish; the summary\n"
+      "(<out>/summary.csv, <out>/gliders.csv) and the climb-rate and efficiency tables\n"
+      "(stdout and <out>/tables.md) are built at the end. Every key is also a config-file key\n"
+      "(--config run.toml, TOML style: 'tau-c = [16, 32, \"inf\"]'); flags override the file,\n"
+      "and explicit keys override the preset. <out>/config.toml records the effective\n"
+      "configuration. Exit codes: 0 done, 1 a task failed, 2 bad configuration (nothing run),\n"
+      "3 stopped by --stop-after."};
+  app.footer(
+      "Files (SI units, CSV with a header naming units):\n"
+      "  <out>/summary.csv   per configuration: tau_c_s (inf: frozen), kind, t_m_s, memory (M),\n"
+      "                      gliders, climb_mps, climb_se_mps, efficiency, efficiency_se,\n"
+      "                      energy_gain_mps, drag_mps, updraft_mps, gust_mps\n"
+      "  <out>/gliders.csv   every glider: configuration, field, glider and its rates\n"
+      "  <out>/tasks/<id>.csv         per glider: climb, energy gain, components [m/s]\n"
+      "  <out>/tasks/<id>.series.csv  glider, t_s, x_m, y_m, z_m, energy_m, bank_deg, drag_m,\n"
+      "                               updraft_m, gust_m every record-interval\n"
+      "  <out>/tasks/runs.log         task, rank, wall_s of every task run\n"
+      "Task ids: tau64_partial_tm10_f0, frozen_random_f3, ... A task is finished when its\n"
+      "<id>.csv exists; --resume reruns only unfinished tasks.");
+  app.set_config("--config", "", "read keys from this TOML-style file (unknown keys are errors)");
+  app.allow_config_extras(false);
+
+  std::string preset = "paper";
+  std::vector<std::string> tau_list, memory_list, kind_list;
+  int fields = 0, gliders = 0, n = 0, playouts = 0, depth = 0, threads = 0;
+  double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0;
+  long long seed = 0, stop_after = 0;
+  std::string out;
+  bool resume = false;
+  app.add_option("--preset", preset,
+                 "paper (default; SPEC: 0.5 s decisions, depth 20, 10^4 playouts, bank 0 and "
+                 "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
+                 "decisions, depth 12, 1000 playouts, random bank and steady-glide start, "
+                 "l_c = 10 m, g = 9.80665 m/s^2); both sigma = 1 m/s");
+  auto* o_tau = app.add_option("--tau-c", tau_list,
+                               "correlation times tau_c [s], comma-separated; inf or frozen: a "
+                               "frozen field (default 16,32,64,128,inf)")
+                    ->delimiter(',');
+  auto* o_memory = app.add_option("--memory", memory_list,
+                                  "partial-information memories t_m [s] (M = t_m / 0.5 s samples, "
+                                  "an integer; default 2,5,10,15,20,25)")
+                       ->delimiter(',');
+  auto* o_kinds =
+      app.add_option("--kinds", kind_list, "glider kinds: random,partial,full (default all three)")
+          ->delimiter(',');
+  auto* o_fields =
+      app.add_option("--fields", fields, "independent wind fields per configuration (default 10)");
+  auto* o_gliders = app.add_option("--gliders", gliders, "gliders per field (default 20)");
+  auto* o_duration = app.add_option("--duration", duration, "flight time [s] (default 500)");
+  auto* o_t0 = app.add_option("--t0", t0, "start of the climb-rate fit window [s] (default 200)");
+  auto* o_t1 = app.add_option("--t1", t1, "end of the fit window [s], <= duration (default 500)");
+  auto* o_n = app.add_option("--n", n, "Fourier modes per axis, even, 4..512 (default 64)");
+  auto* o_sigma = app.add_option("--sigma", sigma,
+                                 "per-component RMS wind [m/s] (default 1, as the reference code; "
+                                 "the published text's \"0.5 m/s\" is --sigma 0.5)");
+  auto* o_playouts =
+      app.add_option("--playouts", playouts, "MCTS playouts per decision (preset: 10000 / 1000)");
+  auto* o_depth = app.add_option("--depth", depth, "MCTS depth in decisions (preset: 20 / 12)");
+  auto* o_seed = app.add_option("--seed", seed, "seed of fields, starts and planners (default 1)");
+  auto* o_record =
+      app.add_option("--record-interval", record_interval,
+                     "seconds between recorded rows (time series and fit; default 0.5)");
+  auto* o_threads = app.add_option("--threads", threads,
+                                   "OpenMP threads per process, 0: OpenMP's default (results do "
+                                   "not depend on it)");
+  auto* o_out = app.add_option("--out", out, "output directory (default study_out)");
+  app.add_flag("--resume", resume,
+               "continue the run in --out: skip finished tasks, rerun missing or incomplete ones");
+  auto* o_stop = app.add_option("--stop-after", stop_after,
+                                "exit with code 3 after finishing this many tasks (per process) "
+                                "while others remain: simulates an interruption (tests)");
+
+  const auto say = [&](const std::string& text) {
+    if (ranks.root())
+      std::fprintf(stderr, "study: %s\n", text.c_str());
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    if (ranks.root())
+      return app.exit(e);
+    return 0;
+  } catch (const CLI::CallForAllHelp& e) {
+    if (ranks.root())
+      return app.exit(e);
+    return 0;
+  } catch (const CLI::ConfigError& e) {
+    // CLI11 says "INI was not able to parse <key>" for a key no option has.
+    const std::string what = e.what(), prefix = "INI was not able to parse ";
+    if (what.rfind(prefix, 0) == 0)
+      say("unknown key '" + what.substr(prefix.size()) +
+          "' in the --config file (the keys are the long flags without --, see --help)");
+    else
+      say(what + " (in the --config file)");
+    return exit_config;
+  } catch (const CLI::ArgumentMismatch& e) {
+    say(std::string(e.what()) + " (an empty list or a missing value; see --help)");
+    return exit_config;
+  } catch (const CLI::ParseError& e) {
+    say(std::string(e.what()) + " (see --help)");
+    return exit_config;
+  }
+
+  // The preset first, then every key that was given (flag or config file).
+  StudyConfig config;
+  try {
+    config = StudyConfig::from_preset(preset);
+    if (o_tau->count())
+      config.tau_c = parse_number_list(tau_list, "tau-c", true);
+    if (o_memory->count())
+      config.memory = parse_number_list(memory_list, "memory", false);
+    if (o_kinds->count())
+      config.kinds = parse_kind_list(kind_list);
+    if (o_fields->count())
+      config.fields = fields;
+    if (o_gliders->count())
+      config.gliders = gliders;
+    if (o_duration->count())
+      config.duration = duration;
+    if (o_t0->count())
+      config.t0 = t0;
+    if (o_t1->count())
+      config.t1 = t1;
+    if (o_n->count())
+      config.n = n;
+    if (o_sigma->count())
+      config.sigma = sigma;
+    if (o_playouts->count())
+      config.planner.playouts = playouts;
+    if (o_depth->count())
+      config.planner.depth = depth;
+    if (o_seed->count()) {
+      detail::require(seed >= 0, "seed", seed, "an integer >= 0");
+      config.seed = static_cast<std::uint64_t>(seed);
+    }
+    if (o_record->count())
+      config.flight.record_interval = record_interval;
+    if (o_threads->count())
+      config.threads = threads;
+    if (o_out->count())
+      config.out = out;
+    if (o_stop->count())
+      detail::require(stop_after >= 1, "stop-after", stop_after, "an integer >= 1");
+    config.validate();
+  } catch (const soaring::invalid_argument& e) {
+    say(e.what());
+    return exit_config;
+  }
+
+  // The output directory (rank 0 alone touches it before the work starts).
+  const std::vector<Task> all = tasks(config);
+  std::vector<std::int64_t> pending;  // indices into `all`; [0] = -1: configuration error
+  if (ranks.root()) {
+    try {
+      for (const Task& t : prepare_output(config, resume))
+        pending.push_back(static_cast<std::int64_t>(t.index));
+    } catch (const soaring::invalid_argument& e) {
+      say(e.what());
+      pending.assign(1, -1);
+    } catch (const std::exception& e) {
+      say(std::string("soaring: invalid out = ") + config.out.string() + " (" + e.what() + ")");
+      pending.assign(1, -1);
+    }
+  }
+  ranks.broadcast(pending);
+  if (!pending.empty() && pending.front() < 0)
+    return exit_config;
+
+#if defined(_OPENMP)
+  if (config.threads > 0)
+    omp_set_num_threads(config.threads);
+  const int omp_threads = omp_get_max_threads();
+#else
+  const int omp_threads = 1;
+#endif
+  const auto total = static_cast<std::int64_t>(pending.size());
+  say(std::to_string(all.size()) + " tasks (" + std::to_string(all.size() - pending.size()) +
+      " already finished), " + std::to_string(ranks.size()) + " process(es) x " +
+      std::to_string(omp_threads) + " thread(s), out = " + config.out.string());
+
+  const auto started = std::chrono::steady_clock::now();
+  bool stopped = false;
+  {
+    Counters counters(ranks);
+    long long ran = 0;
+    while (true) {
+      const std::int64_t claim = counters.fetch_increment(0);
+      if (claim >= total)
+        break;
+      if (stop_after > 0 && ran >= stop_after) {  // work remains: stop here
+        stopped = true;
+        break;
+      }
+      const Task& task = all[static_cast<std::size_t>(pending[static_cast<std::size_t>(claim)])];
+      try {
+        const TaskResult r = run_task(config, task);
+        write_task(config, r);
+        append_run_log(config, task, ranks.rank(), r.seconds);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "study: task %s failed on rank %d: %s\n", task.id().c_str(),
+                     ranks.rank(), e.what());
+        ranks.abort(exit_failure);
+      }
+      ++ran;
+      const std::int64_t done = counters.fetch_increment(1) + 1;
+      if (ranks.root()) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double rate = static_cast<double>(done) / elapsed;  // tasks per second
+        std::fprintf(stderr, "[%lld/%lld] %.2f tasks/min, ETA %s  (%s)\n",
+                     static_cast<long long>(done), static_cast<long long>(total), 60.0 * rate,
+                     clock_text(static_cast<double>(total - done) / rate).c_str(),
+                     task.id().c_str());
+      }
+    }
+    ranks.barrier();  // every rank's files are written
+  }
+  if (ranks.any(stopped)) {
+    say("stopped by --stop-after " + std::to_string(stop_after) +
+        "; continue with --resume --out " + config.out.string());
+    return exit_stopped;
+  }
+  if (!ranks.root())
+    return 0;
+  try {
+    const std::string tables = write_results(config);
+    std::fputs(tables.c_str(), stdout);
+    std::fflush(stdout);
+    say("wrote " + (config.out / "summary.csv").string() +
+        ", gliders.csv, tables.md, config.toml; "
+        "time series in " +
+        task_dir(config).string() + "/<task>.series.csv");
+  } catch (const std::exception& e) {
+    say(std::string("building the summary failed: ") + e.what());
+    return exit_failure;
+  }
+  return 0;
+}

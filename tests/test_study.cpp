@@ -1,0 +1,637 @@
+// The study driver's library part (sim/study.hpp, SPEC 7): configuration
+// checks, tasks and seeds, the climb-rate and efficiency statistics, the
+// summary files and tables, and the resume logic. The program-level tests
+// (an interrupted and resumed sweep, MPI, bad command lines) are in
+// examples/study/CMakeLists.txt.
+
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "soaring/sim/study.hpp"
+#include "support.hpp"
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+using namespace soaring;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh directory under the system's temporary directory, removed at the end.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path = fs::temp_directory_path() /
+           ("soaring_test_study_" + std::to_string(stamp) + "_" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
+// The key named by the exception validate() throws ("" if none).
+std::string rejected_key(const StudyConfig& c) {
+  try {
+    c.validate();
+  } catch (const soaring::invalid_argument& e) {
+    // The message names the key, too (that is what a user reads).
+    CHECK(std::string(e.what()).find(e.parameter()) != std::string::npos);
+    return e.parameter();
+  }
+  return "";
+}
+
+// Tiny sizes: an N = 8 field, a few gliders, a few seconds.
+StudyConfig tiny(const fs::path& out = "unused") {
+  StudyConfig c = StudyConfig::paper();
+  c.n = 8;
+  c.gliders = 2;
+  c.fields = 2;
+  c.duration = 6.0;
+  c.t0 = 2.0;
+  c.t1 = 6.0;
+  c.planner.playouts = 40;
+  c.planner.depth = 4;
+  c.tau_c = {16.0, WindParams::frozen};
+  c.memory = {2.0, 5.0};
+  c.out = out;
+  return c;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream s(text);
+  for (std::string l; std::getline(s, l);)
+    out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "study presets: paper and reference set the decision interval, planner, initial state, scales, "
+    "sigma") {
+  const StudyConfig p = StudyConfig::from_preset("paper");
+  CHECK(p.preset == "paper");
+  CHECK(p.glider.decision_interval == 0.5);
+  CHECK(p.planner.depth == 20);
+  CHECK(p.planner.playouts == 10000);
+  CHECK(p.initial == InitialCondition::paper);
+  CHECK(p.glider.scales.gravity() == doctest::Approx(10.0));
+  CHECK(p.sigma == 1.0);  // per component; the printed 0.5 m/s is --sigma 0.5
+  CHECK(p.tau_c.size() == 5);
+  CHECK(std::isinf(p.tau_c.back()));
+  CHECK(p.memory == std::vector<double>{2, 5, 10, 15, 20, 25});
+  CHECK(p.fields == 10);
+  CHECK(p.gliders == 20);
+  CHECK(p.duration == 500.0);
+  CHECK(p.t0 == 200.0);
+  CHECK(p.t1 == 500.0);
+  CHECK_NOTHROW(p.validate());
+
+  const StudyConfig r = StudyConfig::from_preset("reference");
+  CHECK(r.preset == "reference");
+  CHECK(r.glider.decision_interval == 1.0);
+  CHECK(r.planner.depth == 12);
+  CHECK(r.planner.playouts == 1000);
+  CHECK(r.initial == InitialCondition::reference);
+  CHECK(r.glider.scales.gravity() == doctest::Approx(9.80665));
+  CHECK(r.glider.scales.length() == doctest::Approx(10.0));
+  CHECK(r.sigma == 1.0);
+  CHECK(r.wind(16.0, 1).scales.time == r.glider.scales.time);
+  CHECK_NOTHROW(r.validate());
+
+  try {
+    (void)StudyConfig::from_preset("nonsense");
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "preset");
+    CHECK(std::string(e.what()).find("paper or reference") != std::string::npos);
+  }
+}
+
+TEST_CASE("study config: each bad value is rejected naming its key") {
+  const StudyConfig good = tiny();
+  CHECK(rejected_key(good) == "");
+  struct Case {
+    const char* name;
+    void (*edit)(StudyConfig&);
+    const char* key;
+  };
+  const Case cases[] = {
+      {"fields 0", [](StudyConfig& c) { c.fields = 0; }, "fields"},
+      {"fields -3", [](StudyConfig& c) { c.fields = -3; }, "fields"},
+      {"gliders -1", [](StudyConfig& c) { c.gliders = -1; }, "gliders"},
+      {"gliders 0", [](StudyConfig& c) { c.gliders = 0; }, "gliders"},
+      {"duration 0", [](StudyConfig& c) { c.duration = 0.0; }, "duration"},
+      {"duration -5", [](StudyConfig& c) { c.duration = -5.0; }, "duration"},
+      {"duration off the step", [](StudyConfig& c) { c.duration = 6.01; }, "duration"},
+      {"n 0", [](StudyConfig& c) { c.n = 0; }, "n"},
+      {"n odd", [](StudyConfig& c) { c.n = 9; }, "n"},
+      {"playouts 0", [](StudyConfig& c) { c.planner.playouts = 0; }, "playouts"},
+      {"depth 0", [](StudyConfig& c) { c.planner.depth = 0; }, "depth"},
+      {"depth -1", [](StudyConfig& c) { c.planner.depth = -1; }, "depth"},
+      {"sigma -1", [](StudyConfig& c) { c.sigma = -1.0; }, "sigma"},
+      {"threads -1", [](StudyConfig& c) { c.threads = -1; }, "threads"},
+      {"record interval 0", [](StudyConfig& c) { c.flight.record_interval = 0.0; },
+       "record-interval"},
+      {"record interval off the step", [](StudyConfig& c) { c.flight.record_interval = 0.07; },
+       "record-interval"},
+      {"t1 beyond the duration", [](StudyConfig& c) { c.t1 = 7.0; }, "t1"},
+      {"t1 before t0", [](StudyConfig& c) { c.t1 = 1.0; }, "t1"},
+      {"t0 negative", [](StudyConfig& c) { c.t0 = -1.0; }, "t0"},
+      {"t0 off the record grid", [](StudyConfig& c) { c.t0 = 2.25; }, "t0"},
+      {"empty tau-c", [](StudyConfig& c) { c.tau_c.clear(); }, "tau-c"},
+      {"tau-c 0", [](StudyConfig& c) { c.tau_c = {0.0}; }, "tau-c"},
+      {"tau-c negative",
+       [](StudyConfig& c) {
+         c.tau_c = {16.0, -32.0};
+       },
+       "tau-c"},
+      {"tau-c twice",
+       [](StudyConfig& c) {
+         c.tau_c = {16.0, 16.0};
+       },
+       "tau-c"},
+      {"empty memory", [](StudyConfig& c) { c.memory.clear(); }, "memory"},
+      {"memory 0", [](StudyConfig& c) { c.memory = {0.0}; }, "memory"},
+      {"memory not a whole number of samples", [](StudyConfig& c) { c.memory = {0.75}; }, "memory"},
+      {"memory too long", [](StudyConfig& c) { c.memory = {5000.0}; }, "memory"},
+      {"empty kinds", [](StudyConfig& c) { c.kinds.clear(); }, "kinds"},
+      {"kinds twice",
+       [](StudyConfig& c) {
+         c.kinds = {GliderKind::full, GliderKind::full};
+       },
+       "kinds"},
+      {"unknown preset", [](StudyConfig& c) { c.preset = "nonsense"; }, "preset"},
+      {"empty out", [](StudyConfig& c) { c.out = ""; }, "out"},
+  };
+  for (const Case& k : cases) {
+    CAPTURE(k.name);
+    StudyConfig c = good;
+    k.edit(c);
+    CHECK(rejected_key(c) == k.key);
+  }
+}
+
+TEST_CASE(
+    "study lists: tau-c takes inf or frozen, kinds their names; empty lists and bad items name the "
+    "key") {
+  const std::vector<std::string> tau{"16,32", "inf", " frozen "};
+  const auto t = parse_number_list(tau, "tau-c", true);
+  REQUIRE(t.size() == 4);
+  CHECK(t[0] == 16.0);
+  CHECK(t[1] == 32.0);
+  CHECK(std::isinf(t[2]));
+  CHECK(std::isinf(t[3]));
+  const auto key_of = [](auto&& f) {
+    try {
+      f();
+    } catch (const soaring::invalid_argument& e) {
+      return e.parameter();
+    }
+    return std::string();
+  };
+  const std::vector<std::string> empty_item{""};  // what "--memory ''" gives
+  const std::vector<std::string> none;            // no items at all
+  const std::vector<std::string> hole{"2,,5"};
+  const std::vector<std::string> word{"ten"};
+  CHECK(key_of([&] { (void)parse_number_list(empty_item, "memory", false); }) == "memory");
+  CHECK(key_of([&] { (void)parse_number_list(none, "memory", false); }) == "memory");
+  CHECK(key_of([&] { (void)parse_number_list(hole, "memory", false); }) == "memory");
+  CHECK(key_of([&] { (void)parse_number_list(word, "memory", false); }) == "memory");
+  const std::vector<std::string> inf_memory{"inf"};
+  // "inf" is a number to strtod; as a memory it is caught by validate().
+  StudyConfig c = tiny();
+  c.memory = parse_number_list(inf_memory, "memory", false);
+  CHECK(rejected_key(c) == "memory");
+
+  const std::vector<std::string> kinds{"random,partial", "full"};
+  CHECK(parse_kind_list(kinds) ==
+        std::vector<GliderKind>{GliderKind::random, GliderKind::partial, GliderKind::full});
+  const std::vector<std::string> bad_kind{"random,greedy"};
+  CHECK(key_of([&] { (void)parse_kind_list(bad_kind); }) == "kinds");
+  CHECK(key_of([&] { (void)parse_kind_list(empty_item); }) == "kinds");
+}
+
+TEST_CASE("study tasks: fixed order, stable ids, memory M = t_m / 0.5 s") {
+  StudyConfig c = tiny();
+  c.tau_c = {64.0, WindParams::frozen};
+  c.memory = {2.0, 10.0};
+  c.kinds = {GliderKind::random, GliderKind::partial, GliderKind::full};
+  c.fields = 2;
+  const auto confs = configurations(c);
+  REQUIRE(confs.size() == 2 * 4);
+  const auto all = tasks(c);
+  REQUIRE(all.size() == 2 * 4 * 2);
+  const std::vector<std::string> expected = {
+      "tau64_random_f0",        "tau64_random_f1",        "tau64_partial_tm2_f0",
+      "tau64_partial_tm2_f1",   "tau64_partial_tm10_f0",  "tau64_partial_tm10_f1",
+      "tau64_full_f0",          "tau64_full_f1",          "frozen_random_f0",
+      "frozen_random_f1",       "frozen_partial_tm2_f0",  "frozen_partial_tm2_f1",
+      "frozen_partial_tm10_f0", "frozen_partial_tm10_f1", "frozen_full_f0",
+      "frozen_full_f1"};
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    CHECK(all[i].index == i);
+    CHECK(all[i].id() == expected[i]);
+    ids.insert(all[i].id());
+  }
+  CHECK(ids.size() == all.size());
+  CHECK(all[2].configuration.memory == 4);
+  CHECK(all[4].configuration.memory == 20);
+  CHECK(all[4].configuration.t_m == 10.0);
+  CHECK(all[0].configuration.memory == 0);
+  CHECK(all[6].configuration.memory == 0);
+  StudyConfiguration odd{12.5, GliderKind::partial, 2.5, 5};
+  CHECK(odd.id() == "tau12.5_partial_tm2.5");
+  // The same sweep enumerates the same tasks (ids are file names of a resume).
+  const auto again = tasks(c);
+  for (std::size_t i = 0; i < all.size(); ++i)
+    CHECK(again[i].id() == all[i].id());
+}
+
+TEST_CASE("study seeds: every kind and tau_c flies the same field from the same starts") {
+  StudyConfig c = tiny();
+  c.duration = 1.0;
+  c.t0 = 0.0;
+  c.t1 = 1.0;
+  c.gliders = 3;
+  c.validate();
+  CHECK(field_seed(c.seed, 0) != field_seed(c.seed, 1));
+  CHECK(field_seed(c.seed, 0) != field_seed(c.seed + 1, 0));
+  CHECK(field_seed(c.seed, 1) == field_seed(c.seed, 1));
+  const auto all = tasks(c);
+  std::vector<TaskResult> field1;
+  for (const Task& t : all)
+    if (t.field == 1)
+      field1.push_back(run_task(c, t));
+  REQUIRE(field1.size() == 2 * 4);
+  const TaskResult& ref = field1.front();
+  REQUIRE(ref.tracks.size() == 3);
+  for (const TaskResult& r : field1) {
+    CAPTURE(r.task.id());
+    REQUIRE(r.tracks.size() == 3);
+    for (std::size_t g = 0; g < 3; ++g) {
+      const FlightRow& a = ref.tracks[g].front();
+      const FlightRow& b = r.tracks[g].front();
+      CHECK(a.t == 0.0);
+      CHECK(b.x == a.x);
+      CHECK(b.y == a.y);
+      CHECK(b.z == a.z);
+      CHECK(b.energy == a.energy);
+      // The same initial modes at t = 0 for every tau_c: the same wind.
+      CHECK(b.wx == a.wx);
+      CHECK(b.wz == a.wz);
+    }
+  }
+  // Another field: other starts and another wind.
+  const TaskResult other = run_task(c, all.front());
+  CHECK(other.task.field == 0);
+  CHECK(other.tracks[0].front().x != ref.tracks[0].front().x);
+  // Distinct gliders of a field start apart.
+  CHECK(ref.tracks[0].front().x != ref.tracks[1].front().x);
+}
+
+TEST_CASE(
+    "climb-rate regression on synthetic altitude series: slope over [t0, t1] only, component "
+    "rates") {
+  // Rows every 0.5 s over 0..600 s: altitude climbs 0.3 m/s inside
+  // [200, 500] s plus a zero-mean wiggle whose least-squares slope vanishes
+  // (symmetric about the window's centre), and does anything outside it.
+  std::vector<FlightRow> rows;
+  const double c = 0.3, ce = 0.25;
+  for (int i = 0; i <= 1200; ++i) {
+    FlightRow r{};
+    r.t = 0.5 * i;
+    // Row times carry rounding (as Flight's n dt t_c does): the end rows must stay in the fit.
+    if (i == 400)
+      r.t = 200.0 + 1e-12;
+    if (i == 1000)
+      r.t = 500.0 - 1e-12;
+    const double u = r.t - 350.0;
+    const double wiggle = 2.0 * std::cos(2.0 * std::numbers::pi * u / 50.0);  // even about 350 s
+    r.z = r.t < 200.0 ? -0.8 * r.t : (r.t > 500.0 ? 1e3 - 5.0 * r.t : 10.0 + c * r.t + wiggle);
+    r.energy = 40.0 + ce * r.t + (r.t > 500.0 ? 7.0 * (r.t - 500.0) : 0.0);
+    r.drag = -0.6 * r.t;
+    r.updraft = 0.7 * r.t + (r.t > 500.0 ? 100.0 : 0.0);
+    r.gust = 0.15 * r.t;
+    rows.push_back(r);
+  }
+  const GliderResult g = glider_result(rows, 200.0, 500.0, 0.5, 4);
+  CHECK(g.glider == 4);
+  CHECK(g.climb == doctest::Approx(c).epsilon(1e-9));
+  CHECK(g.energy_gain == doctest::Approx(ce).epsilon(1e-9));
+  CHECK(g.drag == doctest::Approx(-0.6).epsilon(1e-9));
+  CHECK(g.updraft == doctest::Approx(0.7).epsilon(1e-9));
+  CHECK(g.gust == doctest::Approx(0.15).epsilon(1e-9));
+
+  // Against an independent least-squares slope of the window's rows (noisy z).
+  const CounterRng rng(5, RngDomain::user);
+  std::vector<double> t, z;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].z += rng.normal(i);
+    if (i >= 400 && i <= 1000) {
+      t.push_back(rows[i].t);
+      z.push_back(rows[i].z);
+    }
+  }
+  const GliderResult noisy = glider_result(rows, 200.0, 500.0, 0.5, 0);
+  CHECK(noisy.climb == doctest::Approx(soaring::test::slope(t, z)).epsilon(1e-12));
+  CHECK(std::abs(noisy.climb - c) < 0.01);  // 601 unit-noise samples over 300 s
+  // A window end without a row is an error naming it.
+  try {
+    (void)glider_result(rows, 200.0, 700.0, 0.5, 0);
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "t1");
+  }
+}
+
+TEST_CASE("efficiency formula: eta = (c - c_random) / (c_full - c_random), SE from c's only") {
+  CHECK(efficiency(-0.8, -0.8, 0.2) == 0.0);
+  CHECK(efficiency(0.2, -0.8, 0.2) == 1.0);
+  CHECK(efficiency(-0.3, -0.8, 0.2) == doctest::Approx(0.5));
+  CHECK(efficiency(-1.0, -0.8, 0.2) == doctest::Approx(-0.2));  // worse than random
+  CHECK(efficiency(0.7, -0.8, 0.2) == doctest::Approx(1.5));    // better than full
+  CHECK(efficiency_se(0.05, -0.8, 0.2) == doctest::Approx(0.05));
+  CHECK(efficiency_se(0.05, 0.2, -0.3) == doctest::Approx(0.1));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(std::isnan(efficiency(0.1, 0.2, 0.2)));  // c_max = c_min
+  CHECK(std::isnan(efficiency(0.1, nan, 0.2)));  // no random glider
+  CHECK(std::isnan(efficiency(0.1, 0.2, nan)));  // no full-information glider
+  CHECK(std::isnan(efficiency_se(0.01, 0.2, 0.2)));
+}
+
+TEST_CASE(
+    "study summary: means, standard errors, efficiency and tables from synthetic task files") {
+  TempDir dir;
+  StudyConfig c = tiny(dir.path / "out");
+  c.gliders = 3;
+  c.fields = 2;
+  c.validate();
+  (void)prepare_output(c, false);
+  // Climb rates: a base per configuration plus offsets per (field, glider)
+  // with mean 0 and a known spread.
+  const double offsets[2][3] = {{-0.02, 0.0, 0.02}, {-0.01, 0.0, 0.01}};
+  double ss = 0;
+  for (const auto& f : offsets)
+    for (double o : f)
+      ss += o * o;
+  const double se = std::sqrt(ss / 5.0) / std::sqrt(6.0);  // SD (n - 1) / sqrt(n), n = 6
+  const auto base = [](const StudyConfiguration& k) {
+    const double shift = std::isinf(k.tau_c) ? 0.1 : 0.0;
+    switch (k.kind) {
+      case GliderKind::random:
+        return -0.8 + shift;
+      case GliderKind::full:
+        return 0.4 + shift;
+      case GliderKind::partial:
+        return -0.8 + 1.2 * (k.t_m == 2.0 ? 0.25 : 0.5) + shift;
+    }
+    return 0.0;
+  };
+  for (const Task& t : tasks(c)) {
+    std::vector<GliderResult> g;
+    std::vector<std::vector<FlightRow>> tracks(3);
+    for (int i = 0; i < 3; ++i) {
+      const double climb = base(t.configuration) + offsets[t.field][i];
+      g.push_back({i, climb, climb + 0.1, -0.7, 0.5 + climb, 0.1});
+      tracks[static_cast<std::size_t>(i)].push_back(
+          FlightRow{0.0, 1, 2, 3, 0, 4, 0, 0, 0, 0, 0, 0});
+    }
+    write_task(c, TaskResult{t, g, tracks, 0.0});
+  }
+  const std::string tables = write_results(c);
+  const auto per_task = read_all_tasks(c);
+  const auto summary = summarize(c, per_task);
+  REQUIRE(summary.size() == 2 * 4);
+  for (const ConfigurationSummary& s : summary) {
+    CAPTURE(s.configuration.id());
+    CHECK(s.gliders == 6);
+    CHECK(s.climb == doctest::Approx(base(s.configuration)).epsilon(1e-12));
+    CHECK(s.climb_se == doctest::Approx(se).epsilon(1e-9));
+    CHECK(s.energy_gain == doctest::Approx(base(s.configuration) + 0.1).epsilon(1e-12));
+    CHECK(s.drag == doctest::Approx(-0.7));
+    CHECK(s.gust == doctest::Approx(0.1));
+    switch (s.configuration.kind) {
+      case GliderKind::random:
+        CHECK(s.efficiency == 0.0);
+        CHECK(std::isnan(s.efficiency_se));
+        break;
+      case GliderKind::full:
+        CHECK(s.efficiency == 1.0);
+        CHECK(std::isnan(s.efficiency_se));
+        break;
+      case GliderKind::partial:
+        CHECK(s.efficiency == doctest::Approx(s.configuration.t_m == 2.0 ? 0.25 : 0.5));
+        CHECK(s.efficiency_se == doctest::Approx(se / 1.2));
+        break;
+    }
+  }
+  // summary.csv: header with units, one row per configuration in order.
+  const auto csv = lines_of(read_file(c.out / "summary.csv"));
+  REQUIRE(csv.size() == 1 + 8);
+  CHECK(csv[0] == std::string(summary_header));
+  CHECK(csv[1].rfind("16,random,0,0,6,", 0) == 0);
+  CHECK(csv[2].rfind("16,partial,2,4,6,", 0) == 0);
+  CHECK(csv[5].rfind("inf,random,0,0,6,", 0) == 0);
+  // The random row's efficiency_se is empty (0 by definition).
+  CHECK(detail::study::split(csv[1], ',')[8].empty());
+  CHECK(detail::study::parse_double(detail::study::split(csv[2], ',')[7]).value() ==
+        doctest::Approx(0.25));
+  const auto gl = lines_of(read_file(c.out / "gliders.csv"));
+  CHECK(gl.size() == 1 + 16 * 3);
+  CHECK(gl[0] == std::string(all_gliders_header));
+  // Tables: rows tau_c then frozen, columns random, t_m..., full.
+  CHECK(read_file(c.out / "tables.md") == tables);
+  const auto md = lines_of(tables);
+  const auto has = [&](const std::string& line) {
+    return std::find(md.begin(), md.end(), line) != md.end();
+  };
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "%.3f", se);
+  const std::string s3 = cell;
+  CHECK(has("| tau_c | random | t_m = 2 s | t_m = 5 s | full information |"));
+  CHECK(has("| 16 s | -0.800 ± " + s3 + " | -0.500 ± " + s3 + " | -0.200 ± " + s3 + " | 0.400 ± " +
+            s3 + " |"));
+  CHECK(has("| frozen | -0.700 ± " + s3 + " | -0.400 ± " + s3 + " | -0.100 ± " + s3 +
+            " | 0.500 ± " + s3 + " |"));
+  std::snprintf(cell, sizeof cell, "%.1f", 100.0 * se / 1.2);
+  const std::string e1 = cell;
+  CHECK(has("| 16 s | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
+  CHECK(has("| frozen | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
+  // Frozen is the last row even if listed first.
+  StudyConfig f = c;
+  f.tau_c = {WindParams::frozen, 16.0};
+  const std::string ft = markdown_tables(f, summary);
+  CHECK(ft.find("| 16 s |") < ft.find("| frozen |"));
+  // Without full-information gliders there is no efficiency.
+  StudyConfig nf = c;
+  nf.kinds = {GliderKind::random, GliderKind::partial};
+  std::vector<ConfigurationSummary> partial_only;
+  for (const auto& s : summary)
+    if (s.configuration.kind != GliderKind::full)
+      partial_only.push_back(s);
+  for (auto& s : partial_only)
+    s.efficiency = s.efficiency_se = std::numeric_limits<double>::quiet_NaN();
+  const auto nmd = lines_of(markdown_tables(nf, partial_only));
+  CHECK(std::find(nmd.begin(), nmd.end(), "| 16 s | n/a | n/a | n/a |") != nmd.end());
+}
+
+TEST_CASE(
+    "study resume: finished tasks are skipped, missing, partial or corrupt ones rerun; a used "
+    "--out needs --resume") {
+  TempDir dir;
+  StudyConfig c = tiny(dir.path / "out");
+  c.tau_c = {16.0};
+  c.kinds = {GliderKind::random};
+  c.fields = 4;
+  c.duration = 2.0;
+  c.t0 = 0.0;
+  c.t1 = 2.0;
+  c.validate();
+  const auto all = tasks(c);
+  REQUIRE(all.size() == 4);
+  auto pending = prepare_output(c, false);
+  CHECK(pending.size() == 4);
+  CHECK(fs::exists(c.out / "config.toml"));
+  CHECK(fs::exists(task_dir(c) / "runs.log"));
+  for (const Task& t : all)
+    CHECK_FALSE(task_finished(c, t));
+  for (const Task& t : all)
+    write_task(c, run_task(c, t));
+  for (const Task& t : all)
+    CHECK(task_finished(c, t));
+  // Round trip: the per-glider file holds the exact doubles.
+  const TaskResult again = run_task(c, all[1]);
+  CHECK(read_task(c, all[1]).value() == again.gliders);
+
+  // Damage three tasks: a truncated file (one glider row), garbage, a lost series.
+  {
+    const auto text = lines_of(read_file(task_file(c, all[0])));
+    std::ofstream f(task_file(c, all[0]), std::ios::trunc);
+    f << text[0] << "\n" << text[1] << "\n";
+  }
+  {
+    std::ofstream f(task_file(c, all[2]), std::ios::trunc);
+    f << std::string(glider_header) << "\n0,abc,1,2,3,4\n1,0,0,0,0,0\n";
+  }
+  fs::remove(series_file(c, all[3]));
+  CHECK_FALSE(task_finished(c, all[0]));
+  CHECK(task_finished(c, all[1]));
+  CHECK_FALSE(task_finished(c, all[2]));
+  CHECK_FALSE(task_finished(c, all[3]));
+  // A stale .partial file never counts.
+  {
+    std::ofstream f(task_file(c, all[1]).string() + ".partial");
+    f << "junk\n";
+  }
+
+  // Without --resume the directory is refused (naming out, suggesting --resume).
+  try {
+    (void)prepare_output(c, false);
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "out");
+    CHECK(std::string(e.what()).find("--resume") != std::string::npos);
+  }
+  pending = prepare_output(c, true);
+  REQUIRE(pending.size() == 3);
+  CHECK(pending[0].id() == all[0].id());
+  CHECK(pending[1].id() == all[2].id());
+  CHECK(pending[2].id() == all[3].id());
+
+  // Resuming with another configuration would mix results: refused.
+  StudyConfig other = c;
+  other.sigma = 0.5;
+  try {
+    (void)prepare_output(other, true);
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "resume");
+    CHECK(std::string(e.what()).find("sigma") != std::string::npos);
+  }
+  // Run settings (threads) do not change the results: resuming with them is fine.
+  StudyConfig threads = c;
+  threads.threads = 1;
+  CHECK(prepare_output(threads, true).size() == 3);
+
+  // An output directory that cannot be created is refused naming out.
+  StudyConfig bad = c;
+  bad.out = "/proc/forbidden/study";
+  try {
+    (void)prepare_output(bad, false);
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "out");
+  }
+  // The summary needs every task.
+  try {
+    (void)read_all_tasks(c);
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "out");
+  }
+}
+
+TEST_CASE("study run_task: results do not depend on the thread count") {
+  StudyConfig c = tiny();
+  c.gliders = 3;
+  c.validate();
+  const auto all = tasks(c);
+  // One partial-information and one full-information task of field 0.
+  std::vector<Task> pick;
+  for (const Task& t : all)
+    if (t.field == 0 && t.configuration.tau_c == 16.0 &&
+        (t.configuration.kind == GliderKind::full || t.configuration.memory == 10))
+      pick.push_back(t);
+  REQUIRE(pick.size() == 2);
+#if defined(_OPENMP)
+  const int before = omp_get_max_threads();
+  for (const Task& t : pick) {
+    CAPTURE(t.id());
+    omp_set_num_threads(1);
+    const TaskResult one = run_task(c, t);
+    omp_set_num_threads(2);
+    const TaskResult two = run_task(c, t);
+    CHECK(one.gliders == two.gliders);
+    REQUIRE(one.tracks.size() == two.tracks.size());
+    for (std::size_t g = 0; g < one.tracks.size(); ++g) {
+      REQUIRE(one.tracks[g].size() == two.tracks[g].size());
+      CHECK(one.tracks[g].back().z == two.tracks[g].back().z);
+      CHECK(one.tracks[g].back().energy == two.tracks[g].back().energy);
+    }
+    CHECK(one.tracks[0].size() == 13);  // rows 0, 0.5, ..., 6 s
+  }
+  omp_set_num_threads(before);
+#else
+  for (const Task& t : pick)
+    CHECK(run_task(c, t).gliders == run_task(c, t).gliders);
+#endif
+}
