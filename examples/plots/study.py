@@ -105,9 +105,10 @@ def climb_figure(rows, figs, prefix):
             tm = [r["t_m"] for r in part]
             axes[0].errorbar(tm, [r["climb_mps"] for r in part], [r["climb_se_mps"] for r in part],
                              fmt="o-", color=color, capsize=3, label=tau_label(tau))
-            axes[1].errorbar(tm, [100 * r["efficiency"] for r in part],
-                             [100 * r["efficiency_se"] for r in part], fmt="o-", color=color,
-                             capsize=3, label=tau_label(tau))
+            eff = [100 * r["efficiency"] for r in part]
+            if any(np.isfinite(eff)):  # needs the random and full columns
+                axes[1].errorbar(tm, eff, [100 * r["efficiency_se"] for r in part], fmt="o-",
+                                 color=color, capsize=3, label=tau_label(tau))
         for kind, style in (("random", ":"), ("full", "--")):
             if kind in bounds:
                 b = bounds[kind]
@@ -147,7 +148,7 @@ def energy_figure(rows, figs, prefix, t_m=20.0):
     ax.axhline(0.0, color="grey", lw=0.5)
     ax.set_ylabel("mean rate [m/s] (energy height)")
     ax.set_title(f"energy components, partial information $t_m$ = {t_m:g} s")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.savefig(os.path.join(figs, f"{prefix}_energy.png"), dpi=130, bbox_inches="tight")
     return True
 
