@@ -339,25 +339,10 @@ class GaussianProcess {
     const int n = size_;
     if (n == 0)
       return sigma2_ * k00_;
-    // k* in a stack buffer (32 KB at most); y = A^{-1} k* by blocks of 64
-    // rows (column axpys, vectorised), each block dotted with k* at once.
+    // k* in a stack buffer (32 KB at most).
     std::array<double, GpParams::max_memory> kbuf;
     kernel_vector(t, x, std::span<double>(kbuf.data(), static_cast<std::size_t>(n)));
-    const std::ptrdiff_t ld = inv_.outerStride();
-    double quad = 0.0;
-    for (int r0 = 0; r0 < n; r0 += chunk) {
-      const int len = std::min(chunk, n - r0);
-      alignas(64) std::array<double, chunk> y{};
-      for (int j = 0; j < n; ++j) {
-        const double kj = kbuf[j];
-        const double* c = inv_.data() + j * ld + r0;
-        for (int i = 0; i < len; ++i)
-          y[i] += c[i] * kj;
-      }
-      quad += detail::gp_dot(y.data(), kbuf.data() + r0, len);
-    }
-    const double v = k00_ - quad;
-    return v > 0.0 ? sigma2_ * v : 0.0;
+    return variance_from(kbuf.data());
   }
 
   // Batch mean: out[i] = predict(t[i], x[i]).
@@ -793,7 +778,8 @@ class GaussianProcess {
   }
 
   // sigma^2 (K(0,0) - k^T A^{-1} k), clamped at 0, for a k* of size() entries
-  // (variance()'s arithmetic; used by TimeSlice::variance).
+  // (variance() and TimeSlice::variance): y = A^{-1} k* by blocks of 64 rows
+  // (column axpys, vectorised), each block dotted with k* at once.
   [[nodiscard]] double variance_from(const double* kbuf) const noexcept {
     const int n = size_;
     const std::ptrdiff_t ld = inv_.outerStride();

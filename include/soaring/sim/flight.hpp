@@ -265,7 +265,8 @@ class Flight {
     const double t = now();
     const auto k = static_cast<std::uint64_t>(n_ / decision_steps_);
     const auto count = static_cast<std::int64_t>(pilots_.size());
-    std::vector<std::exception_ptr> errors(pilots_.size());
+    std::vector<std::exception_ptr>& errors = errors_;  // one slot per glider, reused
+    errors.assign(pilots_.size(), nullptr);
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
@@ -391,6 +392,7 @@ class Flight {
   // Scratch, reused every step.
   std::vector<Vec3> points_, wind_now_, old_wind_, stage_r_, stage_u_, stage_w_;
   std::vector<WindJet> jets_;
+  std::vector<std::exception_ptr> errors_;
   std::array<std::vector<Vec3>, 4> kr_, ku_, ke_;
 };
 
