@@ -21,9 +21,9 @@ void flight_second(benchmark::State& state, soaring::GustTerm gust) {
   const auto gliders = static_cast<std::uint64_t>(state.range(0));
   soaring::FlightParams fp;
   fp.gust = gust;
-  soaring::Flight<soaring::FourierWind, soaring::RandomPilot> flight(wind, glider, fp);
+  soaring::Flight<soaring::FourierWind, soaring::Glider, soaring::RandomPilot<soaring::Glider>> flight(wind, glider, fp);
   for (std::uint64_t i = 0; i < gliders; ++i)
-    flight.add(soaring::RandomPilot(glider.params(), 5, i),
+    flight.add(soaring::RandomPilot(glider, 5, i),
                soaring::initial_state(glider, wind.box_length(), 5, i));
   for (auto _ : state) flight.run(1.0);
   state.counters["simulated_s_per_s"] =

@@ -51,14 +51,14 @@ TEST_CASE("in a thermal the full-information MCTS glider circles and climbs, the
   const Glider glider;
   MctsParams mp;
   mp.playouts = 3000;
-  Flight<Thermal, Full, RandomPilot> flight(field, glider);
+  Flight<Thermal, Glider, Full, RandomPilot<Glider>> flight(field, glider);
   const std::vector<GliderState> starts = {
       {{0.0, -5.0, 10.0}, {1.0, 0.0, 0.0}, 0.0},
       {{4.0, 3.0, 10.0}, {0.0, 1.0, 0.0}, 0.0},
   };
   for (std::size_t i = 0; i < starts.size(); ++i) {
     flight.add(Full(known, glider, mp, 3, i), starts[i]);
-    flight.add(RandomPilot(glider.params(), 3, i), starts[i]);
+    flight.add(RandomPilot(glider, 3, i), starts[i]);
   }
   flight.run(150.0);
   for (std::size_t i = 0; i < flight.size(); ++i) {
@@ -92,12 +92,12 @@ TEST_CASE("along a flight in a Fourier field the energy components add up to the
   const Glider glider;
   FlightParams fp;
   fp.gust = GustTerm::integrated;
-  Flight<FourierWind, RandomPilot> flight(wind, glider, fp);
-  Flight<FourierWind, RandomPilot> residual(wind2, glider);
+  Flight<FourierWind, Glider, RandomPilot<Glider>> flight(wind, glider, fp);
+  Flight<FourierWind, Glider, RandomPilot<Glider>> residual(wind2, glider);
   for (std::uint64_t i = 0; i < 4; ++i) {
     const GliderState s = initial_state(glider, wind.box_length(), 9, i);
-    flight.add(RandomPilot(glider.params(), 9, i), s);
-    residual.add(RandomPilot(glider.params(), 9, i), s);
+    flight.add(RandomPilot(glider, 9, i), s);
+    residual.add(RandomPilot(glider, 9, i), s);
   }
   flight.run(60.0);
   residual.run(60.0);
@@ -133,11 +133,11 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
     gp.memory = 10;
     MctsParams mp;
     mp.playouts = 300;
-    Flight<FourierWind, MctsPilot<Gp>, RandomPilot> flight(wind, glider);
+    Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>> flight(wind, glider);
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);
       flight.add(MctsPilot<Gp>(Gp(table, gp), glider, mp, 4, i), s);
-      flight.add(RandomPilot(glider.params(), 4, 10 + i), s);
+      flight.add(RandomPilot(glider, 4, 10 + i), s);
     }
     flight.run(10.0);
     std::vector<FlightRow> all;
@@ -165,7 +165,7 @@ TEST_CASE("flight parameters and bad input are rejected with the parameter's nam
   UniformWind air;
   const auto name = [&](FlightParams p) {
     try {
-      Flight<UniformWind, RandomPilot> f(air, glider, p);
+      Flight<UniformWind, Glider, RandomPilot<Glider>> f(air, glider, p);
     } catch (const soaring::invalid_argument& e) {
       return std::string(e.parameter());
     }
@@ -185,19 +185,19 @@ TEST_CASE("flight parameters and bad input are rejected with the parameter's nam
   CHECK(name(p).empty());
   CHECK(name(FlightParams{}).empty());
 
-  Flight<UniformWind, RandomPilot> f(air, glider);
+  Flight<UniformWind, Glider, RandomPilot<Glider>> f(air, glider);
   GliderState bad{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, 0.05};  // not a whole bank step
-  CHECK_THROWS_AS(f.add(RandomPilot(glider.params(), 1, 0), bad), soaring::invalid_argument);
+  CHECK_THROWS_AS(f.add(RandomPilot(glider, 1, 0), bad), soaring::invalid_argument);
   bad.bank = 1.0;  // beyond 40 deg
-  CHECK_THROWS_AS(f.add(RandomPilot(glider.params(), 1, 0), bad), soaring::invalid_argument);
-  f.add(RandomPilot(glider.params(), 1, 0), GliderState{{}, {1.0, 0.0, 0.0}, 0.0});
+  CHECK_THROWS_AS(f.add(RandomPilot(glider, 1, 0), bad), soaring::invalid_argument);
+  f.add(RandomPilot(glider, 1, 0), GliderState{{}, {1.0, 0.0, 0.0}, 0.0});
   CHECK_THROWS_AS(f.run(0.123), soaring::invalid_argument);
 
   // A NaN wind reaching a glider stops the flight with a clear error; the
   // rows recorded before it are kept.
   UniformWind nan_air(Vec3{std::nan(""), 0.0, 0.0});
-  Flight<UniformWind, RandomPilot> g(nan_air, glider);
-  g.add(RandomPilot(glider.params(), 1, 0), GliderState{{}, {1.0, 0.0, 0.0}, 0.0});
+  Flight<UniformWind, Glider, RandomPilot<Glider>> g(nan_air, glider);
+  g.add(RandomPilot(glider, 1, 0), GliderState{{}, {1.0, 0.0, 0.0}, 0.0});
   CHECK_THROWS_AS(g.run(1.0), soaring::invalid_argument);
   CHECK(g.track(0).size() == 1);
 }

@@ -230,5 +230,5 @@ TEST_CASE("bad glider parameters and states throw soaring::invalid_argument") {
   CHECK_THROWS_AS(g.set_bank(s, 50.0 * deg), soaring::invalid_argument);
   CHECK_NOTHROW(g.set_bank(s, -40.0 * deg));
   s.position.x = nan;
-  CHECK_THROWS_AS(Glider::validate(s), soaring::invalid_argument);
+  CHECK_THROWS_AS(g.validate(s), soaring::invalid_argument);
 }

@@ -101,7 +101,7 @@ TEST_CASE("every playout is backed up: root-child visits add up to the playouts"
   // One new node per playout, plus the unvisited siblings allocated with it.
   const auto nodes = mcts.nodes();
   int visited = 0;
-  for (const MctsNode& n : nodes) visited += n.visits > 0 ? 1 : 0;
+  for (const auto& n : nodes) visited += n.visits > 0 ? 1 : 0;
   CHECK(visited == p.playouts + 1);
   CHECK(nodes[0].visits == p.playouts);
   // The root value is the mean of the children's values weighted by visits.

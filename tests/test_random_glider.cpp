@@ -46,7 +46,7 @@ TEST_CASE("the random policy's bank walk is uniform over the nine levels") {
   // ~1e4 effectively independent samples: the SD of a level's frequency is
   // ~sqrt(p (1 - p) / 1e4) = 0.003 against p = 1/9 = 0.111; bound 0.012 (4 SD).
   const GliderParams params;
-  const RandomPolicy policy(params, 5, 0);
+  const RandomPolicy policy(Glider(params), 5, 0);
   GliderState s;
   std::vector<double> count(9, 0.0);
   const int n = 400000;
@@ -59,7 +59,7 @@ TEST_CASE("the random policy's bank walk is uniform over the nine levels") {
   }
   for (double c : count) CHECK(std::abs(c / n - 1.0 / 9.0) < 0.012);
   // Same seed, glider and decision: same move; another glider: another sequence.
-  const RandomPolicy again(params, 5, 0), other(params, 5, 1);
+  const RandomPolicy again(Glider(params), 5, 0), other(Glider(params), 5, 1);
   int same = 0, differ = 0;
   for (std::uint64_t k = 0; k < 200; ++k) {
     same += policy.decide(GliderState{}, k) == again.decide(GliderState{}, k);
@@ -79,7 +79,7 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
   const auto still = [](const Vec3&, double) { return Vec3{}; };
   std::vector<double> sinks;
   for (std::uint64_t g = 0; g < 100; ++g) {
-    const RandomPolicy policy(params, 17, g);
+    const RandomPolicy policy(glider, 17, g);
     const CounterRng init(17, RngDomain::glider_initial);
     const double heading = 2.0 * std::numbers::pi * init.uniform(g);
     GliderState s;  // SPEC 2: horizontal 10 m/s, uniform heading, bank 0

@@ -423,7 +423,7 @@ TEST_CASE(
       const double climb = base(t.configuration) + offsets[t.field][i];
       g.push_back({i, climb, climb + 0.1, -0.7, 0.5 + climb, 0.1});
       tracks[static_cast<std::size_t>(i)].push_back(
-          FlightRow{0.0, 1, 2, 3, 0, 4, 0, 0, 0, 0, 0, 0});
+          FlightRow{0.0, 1, 2, 3, 0, 4, 0, 0, 0, 0, 0, 0, 1});
     }
     write_task(c, TaskResult{t, g, tracks, 0.0});
   }

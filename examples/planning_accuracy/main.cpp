@@ -25,7 +25,8 @@ namespace {
 
 // Random moves, and a GP that observes every sample: a Pilot of our own.
 struct SamplingRandomPilot {
-  soaring::RandomPilot random;
+  using dynamics_type = soaring::Glider;
+  soaring::RandomPilot<soaring::Glider> random;
   soaring::PartialPredictor gp;
   void observe(double t, const soaring::Vec3& x, const soaring::Vec3& w) { gp.observe(t, x, w); }
   int decide(double t, const soaring::GliderState& s, std::uint64_t k) const {
@@ -61,10 +62,10 @@ int main(int argc, char** argv) {
     gp.memory = memory;
     FourierWind wind(wind_params);
     const PartialKernel table = partial_kernel_table(wind_params, glider.params(), coarse, memory);
-    Flight<FourierWind, SamplingRandomPilot> flight(wind, glider);
+    Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
     for (int i = 0; i < situations; ++i) {
       const auto id = static_cast<std::uint64_t>(i);
-      flight.add(SamplingRandomPilot{RandomPilot(glider.params(), wind_params.seed, id),
+      flight.add(SamplingRandomPilot{RandomPilot(glider, wind_params.seed, id),
                                      PartialPredictor(table, gp)},
                  initial_state(glider, wind.box_length(), wind_params.seed, id));
     }

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     for (int g = 0; g < per_kind; ++g) {
       // Each trio starts from the same state, so the kinds are compared fairly.
       const GliderState start = initial_state(glider, wind.box_length(), wind_params.seed, g);
-      flight.add(RandomPilot(glider.params(), wind_params.seed, id++), start);
+      flight.add(RandomPilot(glider, wind_params.seed, id++), start);
       kind.push_back("random");
       flight.add(FullPilot(full, glider, planner, wind_params.seed, id++), start);
       kind.push_back("full");

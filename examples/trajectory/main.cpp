@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     FourierWind wind(wind_params);
     const PartialKernel table =
         partial_kernel_table(wind_params, glider.params(), planner, memory);
-    Flight<FourierWind, PartialPilot> flight(wind, glider);
+    Flight<FourierWind, Glider, PartialPilot> flight(wind, glider);
     flight.add(PartialPilot(PartialPredictor(table, gp), glider, planner, wind_params.seed, 0),
                initial_state(glider, wind.box_length(), wind_params.seed, 0));
 
@@ -68,10 +68,10 @@ int main(int argc, char** argv) {
       CsvWriter tree(std::filesystem::path(out) / "tree.csv",
                      "node,parent,depth,visits,value_m,x_m,y_m,z_m");
       for (std::size_t i = 0; i < nodes.size(); ++i) {
-        const MctsNode& n = nodes[i];
+        const auto& n = nodes[i];
         if (n.visits == 0) continue;
         tree.row(i, n.parent, static_cast<int>(n.depth), n.visits, n.value * l,
-                 n.position.x * l, n.position.y * l, n.position.z * l);
+                 n.state.position.x * l, n.state.position.y * l, n.state.position.z * l);
       }
       tree.commit();
       const MctsDecision& d = pilot.last_decision();

@@ -6,7 +6,10 @@
 #include "soaring/core/random.hpp"
 #include "soaring/core/scales.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/dynamics/bank.hpp"
+#include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
+#include "soaring/dynamics/rk4.hpp"
 #include "soaring/kernel/kernel.hpp"
 #include "soaring/plan/mcts.hpp"
 #include "soaring/plan/random_policy.hpp"
@@ -15,6 +18,7 @@
 #include "soaring/predict/gaussian_process.hpp"
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
+#include "soaring/predict/planning.hpp"
 #include "soaring/sim/csv.hpp"
 #include "soaring/sim/flight.hpp"
 #include "soaring/sim/gliders.hpp"
@@ -37,9 +41,15 @@ static_assert(Predictor<NoInformation>, "NoInformation must model Predictor");
 static_assert(Predictor<KnownWind<Thermal>>, "KnownWind must model Predictor");
 static_assert(WindFieldWithJets<Thermal>, "Thermal must model WindFieldWithJets");
 static_assert(Dynamics<Glider>, "Glider must model Dynamics");
-static_assert(Pilot<RandomPilot>, "RandomPilot must model Pilot");
+static_assert(Pilot<RandomPilot<Glider>>, "RandomPilot must model Pilot");
 static_assert(Pilot<MctsPilot<NoInformation>>, "MctsPilot must model Pilot");
 static_assert(Pilot<SharedMctsPilot<NoInformation>>, "SharedMctsPilot must model Pilot");
+static_assert(PlanningPredictor<NoInformation> && PlanningPredictor<KnownWind<Thermal>>,
+              "NoInformation and KnownWind must offer plans");
+static_assert(PlanningPredictor<GaussianProcess<Tabulated<KolmogorovKernel>>>,
+              "GaussianProcess must offer plans");
+static_assert(PlanningPredictor<FullInformation<FourierWind, ModeDecay>>,
+              "FullInformation must offer plans");
 static_assert(Kernel<KolmogorovKernel>, "KolmogorovKernel must model Kernel");
 static_assert(Kernel<LatticeKernel>, "LatticeKernel must model Kernel");
 static_assert(Kernel<SquaredExponentialKernel>, "SquaredExponentialKernel must model Kernel");

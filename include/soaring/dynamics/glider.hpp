@@ -1,5 +1,5 @@
 #pragma once
-// Glider dynamics and energy accounting (SPEC section 2).
+// Glider dynamics and energy accounting (docs/dynamics.md).
 //
 // Non-dimensional vector form (v_c, t_c, l_c of Scales; gravity = 1):
 //   du/dt = c_L V^2 L_hat - c_D V v - z_hat,   dr/dt = u,
@@ -12,24 +12,28 @@
 //   d eps/dt = -c_D V^3 + w_z - v . Dw/Dt,
 // the drag, updraft and gust terms, Dw/Dt the wind's derivative along the path.
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
+#include <vector>
 
 #include "soaring/core/errors.hpp"
 #include "soaring/core/scales.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/dynamics/bank.hpp"
+#include "soaring/dynamics/concepts.hpp"
+#include "soaring/dynamics/rk4.hpp"
 
 namespace soaring {
 
-// Runtime parameters, SI units and degrees; validated by Glider.
-struct GliderParams {
+// Runtime parameters, SI units and degrees; validated by Glider. The bank
+// control and timing (bank_step_deg, bank_limit_deg, decision_interval, dt,
+// scales) are the BankControlParams members.
+struct GliderParams : BankControlParams {
   double lift_coefficient = 1.0;         // c_L (the printed "15" is the glide ratio)
   double drag_coefficient = 1.0 / 15.0;  // c_D: glide ratio c_L / c_D = 15
-  double bank_step_deg = 10.0;           // one control move changes the bank by this
-  double bank_limit_deg = 40.0;          // |bank| <= limit; a multiple of the step
-  double decision_interval = 0.5;        // s between decisions (reference code: 1 s)
-  double dt = 0.05;                      // s, integration step; divides the interval
-  Scales scales = Scales::paper();
 
   static GliderParams paper() { return {}; }
   static GliderParams reference() {
@@ -38,38 +42,10 @@ struct GliderParams {
     return p;
   }
 
-  [[nodiscard]] int steps_per_decision() const noexcept {
-    return static_cast<int>(std::lround(decision_interval / dt));
-  }
-  // Bank levels -limit, ..., +limit: 9 for the defaults.
-  [[nodiscard]] int bank_levels() const noexcept {
-    return 2 * static_cast<int>(std::lround(bank_limit_deg / bank_step_deg)) + 1;
-  }
-  [[nodiscard]] double bank_step() const noexcept {
-    return bank_step_deg * std::numbers::pi / 180.0;
-  }
-  [[nodiscard]] double bank_limit() const noexcept {
-    return bank_limit_deg * std::numbers::pi / 180.0;
-  }
-
   void validate() const {
     detail::require_positive(lift_coefficient, "GliderParams.lift_coefficient");
     detail::require_positive(drag_coefficient, "GliderParams.drag_coefficient");
-    detail::require(std::isfinite(bank_step_deg) && bank_step_deg > 0.0 && bank_step_deg <= 90.0,
-                    "GliderParams.bank_step_deg", bank_step_deg, "a number in (0, 90] [deg]");
-    detail::require(std::isfinite(bank_limit_deg) && bank_limit_deg >= 0.0 &&
-                        bank_limit_deg < 90.0,
-                    "GliderParams.bank_limit_deg", bank_limit_deg, "a number in [0, 90) [deg]");
-    const double levels = bank_limit_deg / bank_step_deg;
-    detail::require(std::abs(levels - std::round(levels)) < 1e-9, "GliderParams.bank_limit_deg",
-                    bank_limit_deg, "a multiple of bank_step_deg");
-    detail::require_positive(dt, "GliderParams.dt");
-    detail::require_positive(decision_interval, "GliderParams.decision_interval");
-    const double steps = decision_interval / dt;
-    detail::require(steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) < 1e-9,
-                    "GliderParams.decision_interval", decision_interval,
-                    "a positive integer multiple of dt");
-    scales.validate();
+    BankControlParams::validate("GliderParams");
   }
 };
 
@@ -80,41 +56,47 @@ struct GliderState {
   double bank = 0.0;
 };
 
-// The wind and its derivative along the path at one point, for energy
-// accounting: `along` = dw/dt + (u . grad) w.
-struct WindSample {
-  Vec3 wind;
-  Vec3 along;
-};
-
-// Integrated energy components (non-dimensional energy per unit mass, v_c^2).
-struct EnergyBudget {
-  double drag = 0.0;     // integral of -c_D V^3
-  double updraft = 0.0;  // integral of w_z
-  double gust = 0.0;     // integral of -v . Dw/Dt
-  [[nodiscard]] double total() const noexcept { return drag + updraft + gust; }
-};
-
+// The paper's glider: fixed c_L and c_D, bank control (a Dynamics model).
 class Glider {
  public:
+  using Params = GliderParams;
+  using State = GliderState;
+  // The held bank in the form the rates use.
+  struct Control {
+    double cos_bank = 1.0, sin_bank = 0.0;
+  };
+
   explicit Glider(const GliderParams& params = {}) : params_((params.validate(), params)) {
     cl_ = params_.lift_coefficient;
     cd_ = params_.drag_coefficient;
+    const int max = params_.max_bank_level();
+    for (int l = -max; l <= max; ++l) {
+      const double b = l * params_.bank_step();
+      trig_.push_back({std::cos(b), std::sin(b)});
+    }
   }
 
   [[nodiscard]] const GliderParams& params() const noexcept { return params_; }
 
-  // du/dt at ground velocity u in wind w with bank mu (SPEC 2).
-  [[nodiscard]] Vec3 acceleration(const Vec3& u, const Vec3& w, double bank) const noexcept {
-    return acceleration(u, w, std::cos(bank), std::sin(bank));
+  // cos and sin of the state's bank (tabulated for the whole levels).
+  [[nodiscard]] Control control(const GliderState& s) const noexcept {
+    const int max = params_.max_bank_level();
+    const int l = bank_level(s.bank, params_.bank_step());
+    if (std::abs(l) <= max && l * params_.bank_step() == s.bank)
+      return trig_[static_cast<std::size_t>(l + max)];
+    return {std::cos(s.bank), std::sin(s.bank)};
   }
-  // The same with cos(bank) and sin(bank) given (the planner tabulates them;
-  // forced inline: it is the planner's inner loop, four calls per segment).
+
+  // du/dt at ground velocity u in wind w with bank mu (vector form above).
+  [[nodiscard]] Vec3 acceleration(const Vec3& u, const Vec3& w, double bank) const noexcept {
+    return acceleration(u, w, Control{std::cos(bank), std::sin(bank)});
+  }
+  // Forced inline: the planner's inner loop, four calls per segment.
 #if defined(__GNUC__)
   [[gnu::always_inline]]
 #endif
-  [[nodiscard]] inline Vec3 acceleration(const Vec3& u, const Vec3& w, double cos_bank,
-                                  double sin_bank) const noexcept {
+  [[nodiscard]] inline Vec3 acceleration(const Vec3& u, const Vec3& w,
+                                         const Control& c) const noexcept {
     const Vec3 v = u - w;
     const double vh2 = v.x * v.x + v.y * v.y;
     const double speed2 = vh2 + v.z * v.z;
@@ -123,39 +105,40 @@ class Glider {
     // occurs in flight, and the tiny floor only keeps the formula finite.
     const double vh = std::sqrt(std::max(vh2, 1e-300));
     // c_L V^2 L_hat with the factors of n_up (1 / (v_h V)) and n_side (1 / v_h)
-    // folded into one division (the planner's inner loop).
+    // folded into one division.
     const double a = cl_ * speed / vh;
-    const double up = a * cos_bank;            // c_L V^2 cos(mu) / (v_h V)
-    const double side = a * speed * sin_bank;  // c_L V^2 sin(mu) / v_h
+    const double up = a * c.cos_bank;            // c_L V^2 cos(mu) / (v_h V)
+    const double side = a * speed * c.sin_bank;  // c_L V^2 sin(mu) / v_h
     const Vec3 lift{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
     return lift - v * (cd_ * speed) - Vec3{0.0, 0.0, 1.0};
   }
 
+  // The drag term of d eps/dt: -c_D V^3.
+  [[nodiscard]] double drag_power(const Vec3& u, const Vec3& w, const Control&) const noexcept {
+    const double speed = norm(u - w);
+    return -cd_ * speed * speed * speed;
+  }
+
   // eps = V^2 / 2 + z in wind w.
   [[nodiscard]] static double energy(const GliderState& s, const Vec3& w) noexcept {
-    return 0.5 * norm_squared(s.velocity - w) + s.position.z;
+    return point_mass_energy(s.position, s.velocity, w);
   }
 
-  // One classical RK4 step of length h from time t; wind(x, t) -> Vec3 gives
-  // the wind at each stage (a field's current value, a predictor's mean, ...).
+  // One RK4 step of length h from time t (dynamics/rk4.hpp); wind(x, t) ->
+  // Vec3 gives the wind at each stage.
   template <class WindAt>
   [[nodiscard]] GliderState step(const GliderState& s, double t, double h, WindAt&& wind) const {
-    const auto f = [&](const Vec3& r, const Vec3& u, double tt, Vec3& dr, Vec3& du) {
-      dr = u;
-      du = acceleration(u, wind(r, tt), s.bank);
-    };
-    Vec3 k1r, k1u, k2r, k2u, k3r, k3u, k4r, k4u;
-    f(s.position, s.velocity, t, k1r, k1u);
-    f(s.position + k1r * (0.5 * h), s.velocity + k1u * (0.5 * h), t + 0.5 * h, k2r, k2u);
-    f(s.position + k2r * (0.5 * h), s.velocity + k2u * (0.5 * h), t + 0.5 * h, k3r, k3u);
-    f(s.position + k3r * h, s.velocity + k3u * h, t + h, k4r, k4u);
-    GliderState out = s;
-    out.position += (k1r + 2.0 * k2r + 2.0 * k3r + k4r) * (h / 6.0);
-    out.velocity += (k1u + 2.0 * k2u + 2.0 * k3u + k4u) * (h / 6.0);
-    return out;
+    return rk4_step(*this, s, t, h, wind);
+  }
+  // The same, integrating the three energy components with the stages;
+  // sample(x, u, t) -> WindSample supplies the wind and Dw/Dt.
+  template <class Sampler>
+  [[nodiscard]] GliderState step(const GliderState& s, double t, double h, Sampler&& sample,
+                                 EnergyBudget& budget) const {
+    return rk4_step(*this, s, t, h, sample, budget);
   }
 
-  // Explicit Euler, for comparison only: biased in turns (SPEC 2).
+  // Explicit Euler, for comparison only: biased in turns (docs/dynamics.md).
   template <class WindAt>
   [[nodiscard]] GliderState euler_step(const GliderState& s, double t, double h,
                                        WindAt&& wind) const {
@@ -165,33 +148,24 @@ class Glider {
     return out;
   }
 
-  // RK4 step that also integrates the three energy components with the same
-  // stages; sample(x, u, t) -> WindSample supplies the wind and Dw/Dt.
-  template <class Sampler>
-  [[nodiscard]] GliderState step(const GliderState& s, double t, double h, Sampler&& sample,
-                                 EnergyBudget& budget) const {
-    struct D {
-      Vec3 r, u;
-      double drag, up, gust;
-    };
-    const auto f = [&](const Vec3& r, const Vec3& u, double tt) {
-      const WindSample ws = sample(r, u, tt);
-      const Vec3 v = u - ws.wind;
-      const double speed = norm(v);
-      return D{u, acceleration(u, ws.wind, s.bank), -cd_ * speed * speed * speed, ws.wind.z,
-               -dot(v, ws.along)};
-    };
-    const D k1 = f(s.position, s.velocity, t);
-    const D k2 = f(s.position + k1.r * (0.5 * h), s.velocity + k1.u * (0.5 * h), t + 0.5 * h);
-    const D k3 = f(s.position + k2.r * (0.5 * h), s.velocity + k2.u * (0.5 * h), t + 0.5 * h);
-    const D k4 = f(s.position + k3.r * h, s.velocity + k3.u * h, t + h);
-    GliderState out = s;
-    out.position += (k1.r + 2.0 * k2.r + 2.0 * k3.r + k4.r) * (h / 6.0);
-    out.velocity += (k1.u + 2.0 * k2.u + 2.0 * k3.u + k4.u) * (h / 6.0);
-    budget.drag += (k1.drag + 2.0 * k2.drag + 2.0 * k3.drag + k4.drag) * (h / 6.0);
-    budget.updraft += (k1.up + 2.0 * k2.up + 2.0 * k3.up + k4.up) * (h / 6.0);
-    budget.gust += (k1.gust + 2.0 * k2.gust + 2.0 * k3.gust + k4.gust) * (h / 6.0);
-    return out;
+  // ---- controls (Dynamics) ----
+
+  // Bank moves -1, 0, +1 steps; at the limit only the ones that stay inside.
+  [[nodiscard]] Moves moves(const GliderState& s) const noexcept {
+    return allowed_moves(level(s), params_.max_bank_level());
+  }
+  [[nodiscard]] Moves all_moves() const noexcept { return allowed_moves(0, 1); }
+  [[nodiscard]] bool allowed(const GliderState& s, int move) const noexcept {
+    return std::abs(move) <= 1 && std::abs(level(s) + move) <= params_.max_bank_level();
+  }
+  // A move that would leave the limit holds the bank.
+  [[nodiscard]] int hold(const GliderState& s, int move) const noexcept {
+    return allowed(s, move) ? move : 0;
+  }
+  void apply(GliderState& s, int move) const {
+    detail::require(allowed(s, move), "Glider move", move,
+                    "-1, 0 or +1 bank steps, staying inside the bank limit");
+    s.bank = (level(s) + move) * params_.bank_step();
   }
 
   // Sets the bank, checking the limit (a state with |bank| beyond it is invalid).
@@ -201,18 +175,61 @@ class Glider {
     s.bank = bank;
   }
 
-  // Rejects a non-finite state.
-  static void validate(const GliderState& s) {
+  // Rejects a non-finite state or a bank that is not a whole level within
+  // the limit.
+  void validate(const GliderState& s) const {
     detail::require(is_finite(s.position), "GliderState.position", s.position.x,
                     "finite coordinates");
     detail::require(is_finite(s.velocity), "GliderState.velocity", s.velocity.x,
                     "finite components");
-    detail::require(std::isfinite(s.bank), "GliderState.bank", s.bank, "a finite angle [rad]");
+    require_bank(s.bank, params_, "GliderState.bank");
   }
 
+  // Initial state at x (docs/flight.md#initial-states): paper: horizontal
+  // ground velocity 1 (10 m/s) along `heading`, bank 0; reference: the steady
+  // straight glide in still air (airspeed 9.99 m/s, sink 0.6645 m/s), the
+  // bank level drawn uniformly by r01 in [0, 1).
+  [[nodiscard]] GliderState start(const Vec3& x, double heading, InitialCondition kind,
+                                  double r01) const {
+    GliderState s;
+    s.position = x;
+    const double ch = std::cos(heading), sh = std::sin(heading);
+    if (kind == InitialCondition::paper) {
+      s.velocity = Vec3{ch, sh, 0.0};
+      return s;
+    }
+    // Steady straight glide: lift c_L V^2 = g cos(gamma), tan(gamma) = c_D / c_L.
+    const double gamma = std::atan(cd_ / cl_);
+    const double speed = std::sqrt(std::cos(gamma) / cl_);
+    s.velocity = Vec3{speed * std::cos(gamma) * ch, speed * std::cos(gamma) * sh,
+                      -speed * std::sin(gamma)};
+    const int levels = params_.bank_levels();
+    const int l = std::min(levels - 1, static_cast<int>(levels * r01)) - (levels - 1) / 2;
+    s.bank = l * params_.bank_step();
+    return s;
+  }
+
+  // Bank level + max level: 0 .. bank_levels() - 1.
+  [[nodiscard]] int control_index(const GliderState& s) const noexcept {
+    return level(s) + params_.max_bank_level();
+  }
+  [[nodiscard]] int control_count() const noexcept { return params_.bank_levels(); }
+  [[nodiscard]] double bank(const GliderState& s) const noexcept { return s.bank; }
+  [[nodiscard]] double lift_coefficient(const GliderState&) const noexcept { return cl_; }
+  [[nodiscard]] double decision_interval() const noexcept { return params_.decision_interval; }
+  [[nodiscard]] double dt() const noexcept { return params_.dt; }
+  [[nodiscard]] const Scales& scales() const noexcept { return params_.scales; }
+
  private:
+  [[nodiscard]] int level(const GliderState& s) const noexcept {
+    return bank_level(s.bank, params_.bank_step());
+  }
+
   GliderParams params_;
   double cl_ = 1.0, cd_ = 1.0 / 15.0;
+  std::vector<Control> trig_;  // cos and sin of the levels -max .. max
 };
+
+static_assert(Dynamics<Glider>, "Glider must model Dynamics");
 
 }  // namespace soaring

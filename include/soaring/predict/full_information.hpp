@@ -84,6 +84,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/kernel/kolmogorov.hpp"
 #include "soaring/predict/concepts.hpp"
+#include "soaring/predict/planning.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/fourier_wind.hpp"
 #include "soaring/wind/interpolation.hpp"
@@ -400,6 +401,16 @@ class FullInformation {
     out.t_ = t_star;
     out.s_ = s;
     out.var_ = lead_variance(s);
+  }
+
+  // ---- planning interface (predict/planning.hpp) ----
+
+  // One Slice per planned time (its lead, time weights and variance computed
+  // once); no allocation on the lattice path once sized.
+  using Plan = SlicePlan<Slice>;
+  void plan(std::span<const double> times, Plan& out) const {
+    out.resize(times.size());
+    for (std::size_t k = 0; k < times.size(); ++k) at_time(times[k], out.slot(k));
   }
 
   // ---- state and diagnostics ----

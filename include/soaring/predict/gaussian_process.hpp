@@ -84,6 +84,7 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/core/vec.hpp"
 #include "soaring/kernel/concepts.hpp"
+#include "soaring/predict/planning.hpp"
 
 namespace soaring {
 
@@ -666,6 +667,21 @@ class GaussianProcess {
   // The same with the table slices shared through `cache` (see LagCache).
   void at_time(double t_star, TimeSlice& out, LagCache& cache) const {
     out.assign(*this, t_star, &cache);
+  }
+
+  // ---- planning interface (predict/planning.hpp) ----
+
+  // One TimeSlice per planned time, their table slices shared per lag by a
+  // LagCache that lives in the plan: a planner's times and the sample times
+  // lie on one grid, so the lags recur from decision to decision and the
+  // cache stays small; it is emptied when it holds more than max_plan_lags
+  // (irregular sample times), which only bounds its memory.
+  using Plan = SlicePlan<TimeSlice, LagCache>;
+  static constexpr std::size_t max_plan_lags = 2048;
+  void plan(std::span<const double> times, Plan& out) const {
+    if (out.shared().size() > max_plan_lags) out.shared().clear();
+    out.resize(times.size());
+    for (std::size_t k = 0; k < times.size(); ++k) at_time(times[k], out.slot(k), out.shared());
   }
 
   // ---- window and diagnostics ----

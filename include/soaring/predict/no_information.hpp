@@ -1,5 +1,5 @@
 #pragma once
-// The no-information predictor (SPEC 5): believes the wind is zero
+// The no-information predictor (docs/flight.md): believes the wind is zero
 // everywhere, with the prior variance. Paired with RandomPolicy it is the
 // random glider, the lower bound of the study.
 
@@ -7,6 +7,9 @@
 
 #include "soaring/core/errors.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/predict/planning.hpp"
+
+#include <span>
 
 namespace soaring {
 
@@ -21,6 +24,13 @@ class NoInformation {
   void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
   [[nodiscard]] Vec3 predict(double /*t*/, const Vec3& /*x*/) const noexcept { return {}; }
   [[nodiscard]] double variance(double /*t*/, const Vec3& /*x*/) const noexcept { return sigma2_; }
+
+  // Planning interface (predict/planning.hpp): zero wind at every time.
+  struct Slice {
+    [[nodiscard]] Vec3 predict(const Vec3& /*x*/) const noexcept { return {}; }
+  };
+  using Plan = SlicePlan<Slice>;
+  void plan(std::span<const double> times, Plan& out) const { out.resize(times.size()); }
 
  private:
   double sigma2_ = 0.0;

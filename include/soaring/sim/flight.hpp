@@ -1,5 +1,6 @@
 #pragma once
-// A flight: one wind field and G gliders flying in it together (SPEC 2, 5, 7).
+// A flight: one wind field and G gliders of one Dynamics model flying in it
+// together (docs/flight.md).
 //
 // Per integration step dt (GliderParams::dt), at time t_n = t_0 + n dt:
 //   1. every field_step the field advances (exact OU update over the step);
@@ -11,10 +12,11 @@
 //      FullInformation predictor's update(field)), then every pilot decides
 //      its bank move (OpenMP over gliders);
 //   4. every record_interval a row per glider is recorded;
-//   5. all gliders take one RK4 step in the exact wind: the field is evaluated
-//      at every stage of every glider in one batch (the mode sum reads the
-//      modes once per batch). The drag -c_D V^3 and updraft w_z components
-//      are integrated with the same stages; the gust is the residual
+//   5. all gliders take one RK4 step (dynamics/rk4.hpp) in the exact wind:
+//      the field is evaluated at every stage of every glider in one batch
+//      (the mode sum reads the modes once per batch). The drag
+//      (Dynamics::drag_power) and updraft w_z components are integrated with
+//      the same stages; the gust is the residual
 //      eps - eps_0 - drag - updraft at every row (GustTerm::residual, the
 //      default) or, for a WindFieldWithJets, integrated: -v . (u . grad) w
 //      from the Jacobian at the stages plus the jumps of 1.
@@ -29,6 +31,7 @@
 // m/s); states and budgets are non-dimensional.
 
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -40,8 +43,9 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/core/random.hpp"
 #include "soaring/core/vec.hpp"
+#include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
-#include "soaring/plan/random_policy.hpp"
+#include "soaring/dynamics/rk4.hpp"
 #include "soaring/sim/pilots.hpp"
 #include "soaring/wind/concepts.hpp"
 
@@ -67,13 +71,14 @@ struct FlightParams {
   GustTerm gust = GustTerm::residual;
 
   // Each interval must be a positive integer multiple of the glider's dt.
-  void validate(const GliderParams& glider) const {
+  // dt: the dynamics' integration step [s].
+  void validate(double dt) const {
     const auto check = [&](double v, const char* name) {
       detail::require_positive(v, name);
-      const double steps = v / glider.dt;
+      const double steps = v / dt;
       detail::require(steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) < 1e-9, name, v,
-                      "a positive integer multiple of GliderParams.dt = " +
-                          detail::to_text(glider.dt) + " s");
+                      "a positive integer multiple of the dynamics' dt = " +
+                          detail::to_text(dt) + " s");
     };
     check(sample_interval, "FlightParams.sample_interval");
     check(field_step, "FlightParams.field_step");
@@ -92,87 +97,71 @@ struct FlightRow {
   double energy;   // eps l_c = V^2 / (2 g) + z, m
   double drag, updraft, gust;  // integrated components since the start, m
   double wx, wy, wz;           // the wind at the glider, m/s
+  double lift;                 // the lift coefficient c_L held
 };
 
-// Initial states (SPEC 2). paper: position uniform in the box, horizontal
-// ground velocity 10 m/s with uniform heading, bank 0. reference (the
-// authors' code): bank uniform over the levels, velocity the steady straight
-// glide in still air (airspeed 9.99 m/s, sink 0.6645 m/s) with uniform
-// heading. Drawn from (seed, glider) alone.
-enum class InitialCondition { paper, reference };
-
-inline GliderState initial_state(const Glider& glider, double box_length, std::uint64_t seed,
-                                 std::uint64_t index,
-                                 InitialCondition kind = InitialCondition::paper) {
+// Initial states (docs/flight.md#initial-states): position uniform in the
+// box, heading uniform, the rest by the dynamics (Dynamics::start with the
+// InitialCondition). For the Glider, paper: horizontal ground velocity
+// 10 m/s, bank 0; reference (the authors' code): bank uniform over the
+// levels, velocity the steady straight glide in still air (airspeed
+// 9.99 m/s, sink 0.6645 m/s). Drawn from (seed, glider) alone.
+template <Dynamics D>
+typename D::State initial_state(const D& dynamics, double box_length, std::uint64_t seed,
+                                std::uint64_t index,
+                                InitialCondition kind = InitialCondition::paper) {
   detail::require_positive(box_length, "initial_state box_length");
   const CounterRng rng(seed, RngDomain::glider_initial);
   const auto b = rng.bits(index, 0);
   const auto b2 = rng.bits(index, 1);
-  GliderState s;
-  s.position = Vec3{detail::u01_closed_open(b[0]), detail::u01_closed_open(b[1]),
-                    detail::u01_closed_open(b[2])} *
-               box_length;
+  const Vec3 x = Vec3{detail::u01_closed_open(b[0]), detail::u01_closed_open(b[1]),
+                      detail::u01_closed_open(b[2])} *
+                 box_length;
   const double heading = 2.0 * std::numbers::pi * detail::u01_closed_open(b[3]);
-  const double ch = std::cos(heading), sh = std::sin(heading);
-  if (kind == InitialCondition::paper) {
-    s.velocity = Vec3{ch, sh, 0.0};
-    return s;
-  }
-  // Steady straight glide: lift c_L V^2 = g cos(gamma), tan(gamma) = c_D / c_L.
-  const GliderParams& p = glider.params();
-  const double gamma = std::atan(p.drag_coefficient / p.lift_coefficient);
-  const double speed = std::sqrt(std::cos(gamma) / p.lift_coefficient);
-  s.velocity = Vec3{speed * std::cos(gamma) * ch, speed * std::cos(gamma) * sh,
-                    -speed * std::sin(gamma)};
-  const int levels = p.bank_levels();
-  const int level =
-      std::min(levels - 1, static_cast<int>(levels * detail::u01_closed_open(b2[0]))) -
-      (levels - 1) / 2;
-  s.bank = level * p.bank_step();
-  return s;
+  return dynamics.start(x, heading, kind, detail::u01_closed_open(b2[0]));
 }
 
-template <WindField Field, Pilot... Pilots>
+template <WindField Field, Dynamics D, Pilot... Pilots>
 class Flight {
+  static_assert((std::same_as<typename Pilots::dynamics_type, D> && ...),
+                "Flight<Field, D, Pilots...>: every pilot must fly the dynamics D");
+
  public:
+  using State = typename D::State;
   using AnyPilot = std::variant<Pilots...>;
   static constexpr bool has_jets = WindFieldWithJets<Field>;
 
-  Flight(Field& field, const Glider& glider, const FlightParams& params = {})
-      : field_(&field), glider_(glider), params_((params.validate(glider.params()), params)) {
+  Flight(Field& field, const D& dynamics, const FlightParams& params = {})
+      : field_(&field), dynamics_(dynamics), params_((params.validate(dynamics.dt()), params)) {
     if (params_.gust == GustTerm::integrated && !has_jets)
       detail::throw_invalid("FlightParams.gust", static_cast<int>(params_.gust),
                             "GustTerm::residual for a field without jets (WindFieldWithJets)");
     integrate_gust_ = params_.gust == GustTerm::integrated;
-    const GliderParams& gp = glider_.params();
-    dt_ = gp.scales.time_to_nd(gp.dt);
-    length_ = gp.scales.length();
-    velocity_ = gp.scales.velocity;
-    time_si_ = gp.scales.time;
+    const Scales& sc = dynamics_.scales();
+    dt_ = sc.time_to_nd(dynamics_.dt());
+    length_ = sc.length();
+    velocity_ = sc.velocity;
+    time_si_ = sc.time;
     const auto steps = [&](double seconds) {
-      return static_cast<std::int64_t>(std::llround(seconds / gp.dt));
+      return static_cast<std::int64_t>(std::llround(seconds / dynamics_.dt()));
     };
     field_steps_ = steps(params_.field_step);
     sample_steps_ = steps(params_.sample_interval);
-    decision_steps_ = gp.steps_per_decision();
+    decision_steps_ = steps(dynamics_.decision_interval());
     record_steps_ = steps(params_.record_interval);
-    field_dt_ = gp.scales.time_to_nd(params_.field_step);
+    field_dt_ = sc.time_to_nd(params_.field_step);
     t0_ = field.time();
   }
 
-  // Adds a glider flown by `pilot` from `start`; returns its index. Gliders
-  // can be added before the first run() only.
-  std::size_t add(AnyPilot pilot, const GliderState& start) {
+  // Adds a glider flown by `pilot` from `start` (a valid state of the
+  // dynamics); returns its index. Gliders can be added before the first
+  // run() only.
+  std::size_t add(AnyPilot pilot, const State& start) {
     detail::require(n_ == 0, "Flight::add", static_cast<double>(n_),
                     "before the first run() (step 0)");
-    Glider::validate(start);
-    GliderState s = start;
-    glider_.set_bank(s, s.bank);  // checks the limit
-    const double level = s.bank / glider_.params().bank_step();
-    detail::require(std::abs(level - std::round(level)) < 1e-9, "Flight::add start.bank", s.bank,
-                    "a whole number of GliderParams.bank_step_deg (in rad)");
+    dynamics_.validate(start);
     pilots_.push_back(std::move(pilot));
-    states_.push_back(s);
+    states_.push_back(start);
     budgets_.emplace_back();
     start_energy_.push_back(0.0);
     tracks_.emplace_back();
@@ -189,9 +178,9 @@ class Flight {
   void run(double duration) {
     detail::require(std::isfinite(duration) && duration >= 0.0, "Flight::run duration",
                     duration, "a finite number of seconds >= 0");
-    const double steps_real = duration / glider_.params().dt;
+    const double steps_real = duration / dynamics_.dt();
     detail::require(std::abs(steps_real - std::round(steps_real)) < 1e-9, "Flight::run duration",
-                    duration, "a multiple of GliderParams.dt");
+                    duration, "a multiple of the dynamics' dt");
     const auto steps = static_cast<std::int64_t>(std::llround(steps_real));
     if (n_ == 0 && !started_) start();
     for (std::int64_t i = 0; i < steps; ++i) {
@@ -202,13 +191,13 @@ class Flight {
   }
 
   [[nodiscard]] std::size_t size() const noexcept { return pilots_.size(); }
-  [[nodiscard]] const GliderState& state(std::size_t i) const { return states_.at(i); }
+  [[nodiscard]] const State& state(std::size_t i) const { return states_.at(i); }
   [[nodiscard]] const EnergyBudget& budget(std::size_t i) const { return budgets_.at(i); }
   [[nodiscard]] std::span<const FlightRow> track(std::size_t i) const { return tracks_.at(i); }
   [[nodiscard]] AnyPilot& pilot(std::size_t i) { return pilots_.at(i); }
   [[nodiscard]] const AnyPilot& pilot(std::size_t i) const { return pilots_.at(i); }
   [[nodiscard]] const Field& field() const noexcept { return *field_; }
-  [[nodiscard]] const Glider& glider() const noexcept { return glider_; }
+  [[nodiscard]] const D& dynamics() const noexcept { return dynamics_; }
   // Time since the start of the flight, s; integration steps taken.
   [[nodiscard]] double time() const noexcept { return static_cast<double>(n_) * dt_ * time_si_; }
   [[nodiscard]] std::int64_t steps() const noexcept { return n_; }
@@ -218,7 +207,7 @@ class Flight {
     started_ = true;
     winds(states_, wind_now_);
     for (std::size_t i = 0; i < states_.size(); ++i)
-      start_energy_[i] = Glider::energy(states_[i], wind_now_[i]);
+      start_energy_[i] = dynamics_.energy(states_[i], wind_now_[i]);
     wind_valid_ = true;
   }
 
@@ -234,8 +223,8 @@ class Flight {
       winds(states_, wind_now_);
       if (integrate_gust_)
         for (std::size_t i = 0; i < states_.size(); ++i)
-          budgets_[i].gust += 0.5 * (norm_squared(states_[i].velocity - wind_now_[i]) -
-                                     norm_squared(states_[i].velocity - old_wind_[i]));
+          budgets_[i].gust += dynamics_.energy(states_[i], wind_now_[i]) -
+                              dynamics_.energy(states_[i], old_wind_[i]);
       wind_valid_ = true;
       field_done_ = n_;
     }
@@ -272,13 +261,11 @@ class Flight {
 #endif
     for (std::int64_t i = 0; i < count; ++i) {
       try {
-        GliderState& s = states_[i];
+        State& s = states_[i];
         const int move = std::visit([&](auto& p) { return int(p.decide(t, s, k)); }, pilots_[i]);
-        const int level = bank_level(s, glider_.params()) + move;
-        detail::require(std::abs(move) <= 1 && std::abs(level) <= max_bank_level(glider_.params()),
-                        "Flight pilot move", move,
-                        "-1, 0 or +1 bank steps, staying inside the bank limit");
-        s.bank = level * glider_.params().bank_step();
+        detail::require(dynamics_.allowed(s, move), "Flight pilot move", move,
+                        "a move the dynamics allows from the glider's state");
+        dynamics_.apply(s, move);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -288,83 +275,67 @@ class Flight {
   }
 
   void record() {
-    const GliderParams& gp = glider_.params();
     const double t = static_cast<double>(n_) * dt_ * time_si_;
     for (std::size_t i = 0; i < states_.size(); ++i) {
-      const GliderState& s = states_[i];
-      const double eps = Glider::energy(s, wind_now_[i]);
+      const State& s = states_[i];
+      const double eps = dynamics_.energy(s, wind_now_[i]);
       EnergyBudget& b = budgets_[i];
       if (!integrate_gust_) b.gust = eps - start_energy_[i] - b.drag - b.updraft;
       tracks_[i].push_back(FlightRow{t, s.position.x * length_, s.position.y * length_,
                                      s.position.z * length_,
-                                     s.bank * 180.0 / std::numbers::pi, eps * length_,
-                                     b.drag * length_, b.updraft * length_, b.gust * length_,
-                                     wind_now_[i].x * velocity_, wind_now_[i].y * velocity_,
-                                     wind_now_[i].z * velocity_});
+                                     dynamics_.bank(s) * 180.0 / std::numbers::pi,
+                                     eps * length_, b.drag * length_, b.updraft * length_,
+                                     b.gust * length_, wind_now_[i].x * velocity_,
+                                     wind_now_[i].y * velocity_, wind_now_[i].z * velocity_,
+                                     dynamics_.lift_coefficient(s)});
     }
-    (void)gp;
   }
 
   // The exact wind at the gliders' positions, one batch.
-  void winds(const std::vector<GliderState>& s, std::vector<Vec3>& out) {
+  void winds(const std::vector<State>& s, std::vector<Vec3>& out) {
     points_.resize(s.size());
     out.resize(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) points_[i] = s[i].position;
     field_->velocities(points_, out);
   }
 
-  // One RK4 step of every glider in the exact (frozen over the step) wind.
+  // One RK4 step of every glider in the exact (frozen over the step) wind,
+  // the stages of all gliders in lockstep so that each stage's winds are one
+  // batch.
   void step() {
     const std::size_t g = states_.size();
-    const double h = dt_;
+    steps_.clear();
+    controls_.clear();
+    for (std::size_t i = 0; i < g; ++i) {
+      steps_.emplace_back(states_[i], dt_);
+      controls_.push_back(dynamics_.control(states_[i]));
+    }
     stage_r_.resize(g);
-    stage_u_.resize(g);
-    for (auto& k : kr_) k.resize(g);
-    for (auto& k : ku_) k.resize(g);
-    for (auto& k : ke_) k.resize(g);
-    static constexpr double frac[4] = {0.0, 0.5, 0.5, 1.0};
+    stage_w_.resize(g);
     for (int st = 0; st < 4; ++st) {
-      for (std::size_t i = 0; i < g; ++i) {
-        const GliderState& s = states_[i];
-        if (st == 0) {
-          stage_r_[i] = s.position;
-          stage_u_[i] = s.velocity;
-        } else {
-          stage_r_[i] = s.position + kr_[st - 1][i] * (frac[st] * h);
-          stage_u_[i] = s.velocity + ku_[st - 1][i] * (frac[st] * h);
-        }
-      }
+      for (std::size_t i = 0; i < g; ++i) stage_r_[i] = steps_[i].position();
       if constexpr (has_jets) {
         if (integrate_gust_) {
           jets_.resize(g);
           field_->jets(stage_r_, jets_);
-          stage_w_.resize(g);
           for (std::size_t i = 0; i < g; ++i) stage_w_[i] = jets_[i].wind;
         }
       }
-      if (!integrate_gust_) {
-        stage_w_.resize(g);
-        field_->velocities(stage_r_, stage_w_);
-      }
-      const double cd = glider_.params().drag_coefficient;
+      if (!integrate_gust_) field_->velocities(stage_r_, stage_w_);
       for (std::size_t i = 0; i < g; ++i) {
-        const Vec3& u = stage_u_[i];
+        const Vec3& u = steps_[i].velocity();
         const Vec3& w = stage_w_[i];
-        const Vec3 v = u - w;
-        const double speed = norm(v);
-        kr_[st][i] = u;
-        ku_[st][i] = glider_.acceleration(u, w, states_[i].bank);
-        double gust = 0.0;
+        Vec3 along{};
         if constexpr (has_jets)
-          if (integrate_gust_) gust = -dot(v, jets_[i].along(u));
-        ke_[st][i] = Vec3{-cd * speed * speed * speed, w.z, gust};
+          if (integrate_gust_) along = jets_[i].along(u);
+        steps_[i].supply(dynamics_.acceleration(u, w, controls_[i]),
+                         energy_rates(dynamics_, u, w, along, controls_[i]));
       }
     }
     for (std::size_t i = 0; i < g; ++i) {
-      GliderState& s = states_[i];
-      s.position += (kr_[0][i] + 2.0 * kr_[1][i] + 2.0 * kr_[2][i] + kr_[3][i]) * (h / 6.0);
-      s.velocity += (ku_[0][i] + 2.0 * ku_[1][i] + 2.0 * ku_[2][i] + ku_[3][i]) * (h / 6.0);
-      const Vec3 e = (ke_[0][i] + 2.0 * ke_[1][i] + 2.0 * ke_[2][i] + ke_[3][i]) * (h / 6.0);
+      State& s = states_[i];
+      s = steps_[i].result();
+      const Vec3 e = steps_[i].integral();
       budgets_[i].drag += e.x;
       budgets_[i].updraft += e.y;
       if (integrate_gust_) budgets_[i].gust += e.z;
@@ -376,7 +347,7 @@ class Flight {
   }
 
   Field* field_;
-  Glider glider_;
+  D dynamics_;
   FlightParams params_;
   double dt_ = 0.05, length_ = 10.0, velocity_ = 10.0, time_si_ = 1.0, field_dt_ = 0.5, t0_ = 0.0;
   std::int64_t field_steps_ = 10, sample_steps_ = 10, decision_steps_ = 10, record_steps_ = 10;
@@ -384,16 +355,17 @@ class Flight {
   std::int64_t field_done_ = -1, sample_done_ = -1, decide_done_ = -1, record_done_ = -1;
   bool started_ = false, wind_valid_ = false, integrate_gust_ = false;
   std::vector<AnyPilot> pilots_;
-  std::vector<GliderState> states_;
+  std::vector<State> states_;
   std::vector<EnergyBudget> budgets_;
   std::vector<double> start_energy_;
   std::vector<std::vector<FlightRow>> tracks_;
   std::vector<std::function<void(const Field&)>> hooks_;
   // Scratch, reused every step.
-  std::vector<Vec3> points_, wind_now_, old_wind_, stage_r_, stage_u_, stage_w_;
+  std::vector<Vec3> points_, wind_now_, old_wind_, stage_r_, stage_w_;
   std::vector<WindJet> jets_;
+  std::vector<Rk4Step<State>> steps_;
+  std::vector<typename D::Control> controls_;
   std::vector<std::exception_ptr> errors_;
-  std::array<std::vector<Vec3>, 4> kr_, ku_, ke_;
 };
 
 }  // namespace soaring

@@ -1,5 +1,5 @@
 #pragma once
-// The study's three gliders as ready-made types (SPEC 5 and 7):
+// The study's three gliders as ready-made types (docs/flight.md):
 //
 //   random               RandomPilot: uniformly random bank moves;
 //   full information     FullPilot = SharedMctsPilot<FullInformation<FourierWind>>:
@@ -30,15 +30,15 @@ namespace soaring {
 using PartialKernel = Tabulated<KolmogorovKernel>;
 using PartialPredictor = GaussianProcess<PartialKernel>;
 using FullPredictor = FullInformation<FourierWind, ModeDecay>;
-using PartialPilot = MctsPilot<PartialPredictor>;
-using FullPilot = SharedMctsPilot<FullPredictor>;
-using StudyFlight = Flight<FourierWind, RandomPilot, FullPilot, PartialPilot>;
+using PartialPilot = MctsPilot<PartialPredictor, Glider>;
+using FullPilot = SharedMctsPilot<FullPredictor, Glider>;
+using StudyFlight = Flight<FourierWind, Glider, RandomPilot<Glider>, FullPilot, PartialPilot>;
 
 // The paper's kernel, tabulated over the distances and lags a planner meets:
 // r up to the half box diagonal (beyond it the kernel is ~0; lookups there
 // fall back to the quadrature and are counted), t up to the memory span plus
 // the planning horizon plus one interval.
-inline PartialKernel partial_kernel_table(const WindParams& wind, const GliderParams& glider,
+inline PartialKernel partial_kernel_table(const WindParams& wind, const BankControlParams& glider,
                                           const MctsParams& planner, int memory,
                                           double sample_interval = 0.5) {
   const Scales& sc = wind.scales;
@@ -49,7 +49,7 @@ inline PartialKernel partial_kernel_table(const WindParams& wind, const GliderPa
 }
 
 // A full-information predictor whose horizon covers the planner's.
-inline FullInformationParams full_information_params(const GliderParams& glider,
+inline FullInformationParams full_information_params(const BankControlParams& glider,
                                                      const MctsParams& planner) {
   FullInformationParams p;
   p.horizon = std::max(p.horizon, (planner.depth + 1) * glider.decision_interval);

@@ -1,23 +1,25 @@
 #pragma once
 // Pilots: what flies a glider in a Flight (sim/flight.hpp). A pilot receives
-// the glider's measurements and chooses its bank moves.
+// the glider's measurements and chooses its moves (Dynamics move codes).
 //
 // Required expressions (the Pilot concept), non-dimensional units:
 //   | expression           | type | meaning                                         |
 //   | -------------------- | ---- | ----------------------------------------------- |
+//   | P::dynamics_type     |      | the Dynamics model the pilot flies              |
 //   | p.observe(t, x, w)   | -    | the glider measured wind w at (t, x)            |
-//   | p.decide(t, s, k)    | int  | bank move (-1, 0, +1 steps) of decision k at t  |
+//   | p.decide(t, s, k)    | int  | the move of decision k at time t from state s   |
 //
-// Models: RandomPilot (the random glider), MctsPilot<P> (a planner with its
-// own predictor, e.g. a GaussianProcess: the partial-information glider) and
-// SharedMctsPilot<P> (a planner reading a predictor shared by every glider in
-// the field, e.g. FullInformation, which the Flight refreshes once per
-// decision through Flight::on_decision).
+// Models: RandomPilot<D> (the random glider), MctsPilot<P, D> (a planner with
+// its own predictor, e.g. a GaussianProcess: the partial-information glider)
+// and SharedMctsPilot<P, D> (a planner reading a predictor shared by every
+// glider in the field, e.g. FullInformation, which the Flight refreshes once
+// per decision through Flight::on_decision).
 
 #include <concepts>
 #include <cstdint>
 #include <utility>
 
+#include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/plan/mcts.hpp"
 #include "soaring/plan/random_policy.hpp"
@@ -25,36 +27,41 @@
 namespace soaring {
 
 template <class P>
-concept Pilot = requires(P p, double t, const Vec3& x, const Vec3& w, const GliderState& s,
-                         std::uint64_t k) {
-  p.observe(t, x, w);
-  { p.decide(t, s, k) } -> std::convertible_to<int>;
-};
+concept Pilot = Dynamics<typename P::dynamics_type> &&
+                requires(P p, double t, const Vec3& x, const Vec3& w,
+                         const typename P::dynamics_type::State& s, std::uint64_t k) {
+                  p.observe(t, x, w);
+                  { p.decide(t, s, k) } -> std::convertible_to<int>;
+                };
 
 // Uniformly random moves (RandomPolicy): the lower bound of the study.
+template <Dynamics D = Glider>
 class RandomPilot {
  public:
-  RandomPilot(const GliderParams& params, std::uint64_t seed, std::uint64_t glider)
-      : policy_(params, seed, glider) {}
+  using dynamics_type = D;
+  RandomPilot(const D& dynamics, std::uint64_t seed, std::uint64_t glider)
+      : policy_(dynamics, seed, glider) {}
   void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  [[nodiscard]] int decide(double /*t*/, const GliderState& s, std::uint64_t k) const noexcept {
+  [[nodiscard]] int decide(double /*t*/, const typename D::State& s,
+                           std::uint64_t k) const noexcept {
     return policy_.decide(s, k);
   }
 
  private:
-  RandomPolicy policy_;
+  RandomPolicy<D> policy_;
 };
 
 // MCTS with a predictor of its own (it observes every sample).
-template <class P, class D = Glider>
+template <class P, Dynamics D = Glider>
 class MctsPilot {
  public:
+  using dynamics_type = D;
   MctsPilot(P predictor, const D& dynamics, const MctsParams& params, std::uint64_t seed,
             std::uint64_t glider)
       : predictor_(std::move(predictor)), planner_(dynamics, params, seed, glider) {}
 
   void observe(double t, const Vec3& x, const Vec3& w) { predictor_.observe(t, x, w); }
-  int decide(double t, const GliderState& s, std::uint64_t k) {
+  int decide(double t, const typename D::State& s, std::uint64_t k) {
     last_ = planner_.decide(s, predictor_, t, k);
     return last_.move;
   }
@@ -72,15 +79,16 @@ class MctsPilot {
 // MCTS reading a predictor owned elsewhere (shared by the gliders of a
 // field); it ignores the glider's own samples. The predictor must outlive
 // the pilot.
-template <class P, class D = Glider>
+template <class P, Dynamics D = Glider>
 class SharedMctsPilot {
  public:
+  using dynamics_type = D;
   SharedMctsPilot(const P& predictor, const D& dynamics, const MctsParams& params,
                   std::uint64_t seed, std::uint64_t glider)
       : predictor_(&predictor), planner_(dynamics, params, seed, glider) {}
 
   void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  int decide(double t, const GliderState& s, std::uint64_t k) {
+  int decide(double t, const typename D::State& s, std::uint64_t k) {
     last_ = planner_.decide(s, *predictor_, t, k);
     return last_.move;
   }

@@ -362,7 +362,7 @@ struct StudyConfig {
                 "], a multiple of record-interval = " + detail::study::shortest(ri));
     glider.validate();
     planner.validate();
-    flight.validate(glider);
+    flight.validate(glider.dt);
     wind(tau_c.front(), 0).validate();
   }
 };
@@ -505,7 +505,7 @@ struct TaskResult {
     const GliderState start = initial_state(glider, wind.box_length(), fs, gi, config.initial);
     switch (conf.kind) {
       case GliderKind::random:
-        flight.add(RandomPilot(glider.params(), fs, gi), start);
+        flight.add(RandomPilot(glider, fs, gi), start);
         break;
       case GliderKind::full:
         flight.add(FullPilot(*full, glider, config.planner, fs, gi), start);
