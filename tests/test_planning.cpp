@@ -1,0 +1,180 @@
+// The planning interface (predict/planning.hpp): predictors' own plans
+// against the generic adaptor, and the planner's decisions through either.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "soaring/kernel/kolmogorov.hpp"
+#include "soaring/kernel/squared_exponential.hpp"
+#include "soaring/kernel/tabulated.hpp"
+#include "soaring/plan/mcts.hpp"
+#include "soaring/predict/full_information.hpp"
+#include "soaring/predict/gaussian_process.hpp"
+#include "soaring/predict/known_wind.hpp"
+#include "soaring/predict/no_information.hpp"
+#include "soaring/predict/planning.hpp"
+#include "soaring/wind/fourier_wind.hpp"
+#include "soaring/wind/thermal.hpp"
+#include "support.hpp"
+
+using namespace soaring;
+
+namespace {
+
+// A predictor seen only through the Predictor concept: it has no plan of its
+// own, so a planner reaches it through GenericPlan.
+template <class P>
+class Opaque {
+ public:
+  explicit Opaque(const P& p) : p_(&p) {}
+  void observe(double, const Vec3&, const Vec3&) {}
+  [[nodiscard]] Vec3 predict(double t, const Vec3& x) const { return p_->predict(t, x); }
+  [[nodiscard]] double variance(double t, const Vec3& x) const { return p_->variance(t, x); }
+
+ private:
+  const P* p_;
+};
+static_assert(Predictor<Opaque<NoInformation>> && !PlanningPredictor<Opaque<NoInformation>>);
+static_assert(std::same_as<plan_t<Opaque<NoInformation>>, GenericPlan<Opaque<NoInformation>>>);
+
+std::vector<double> planned_times(double t0, int depth) {
+  std::vector<double> t;
+  for (int k = 0; k < depth; ++k) t.push_back(t0 + (k + 0.5) * 0.5);
+  return t;
+}
+
+// A glider that sampled a field for 10 s along a straight glide.
+struct Scene {
+  FourierWind wind = test::make_wind(16, 21);
+  GliderState state{{10.0, 20.0, 25.0}, {1.0, 0.0, -0.05}, 0.0};
+  double t = 0.0;
+
+  template <class Gp>
+  void sample(Gp& gp) {
+    GliderState s{{10.0, 20.0, 25.0}, {1.0, 0.0, -0.05}, 0.0};
+    double tt = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      gp.observe(tt, s.position, wind.velocity(s.position));
+      if (k < 19) {
+        s.position += s.velocity * 0.5;
+        tt += 0.5;
+      }
+    }
+    state = s;
+    t = tt;
+  }
+};
+
+// Decisions of two planners with the same seed, one through P's own plan and
+// one through the generic adaptor, from the same states.
+template <class P>
+void same_decisions(const P& predictor, const GliderState& start, double t, double value_tol) {
+  const Glider glider;
+  MctsParams mp;
+  mp.playouts = 1500;
+  Mcts<P> own(glider, mp, 3, 1);
+  Mcts<Opaque<P>> generic(glider, mp, 3, 1);
+  const Opaque<P> opaque(predictor);
+  GliderState s = start;
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    const MctsDecision a = own.decide(s, predictor, t, k);
+    const MctsDecision b = generic.decide(s, opaque, t, k);
+    CHECK(a.move == b.move);
+    CHECK(a.children == b.children);
+    CHECK(a.nodes == b.nodes);
+    for (int c = 0; c < a.children; ++c) {
+      CHECK(a.visits[c] == b.visits[c]);
+      if (value_tol == 0.0)
+        CHECK(a.values[c] == b.values[c]);
+      else
+        CHECK(std::abs(a.values[c] - b.values[c]) <= value_tol);
+    }
+    glider.apply(s, a.move);
+    s.position += s.velocity * 0.5;
+    t += 0.5;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("plans equal predict(t, x) at their times") {
+  Scene sc;
+  using SeGp = GaussianProcess<SquaredExponentialKernel>;
+  SeGp se(SquaredExponentialKernel{5.0, 20.0, 0.01}, GpParams{});
+  sc.sample(se);
+  const std::vector<double> times = planned_times(sc.t, 20);
+  const auto points = test::random_points(64, 50.0, 5);
+
+  // Non-tabulated kernel: a slice calls the kernel with the same lags and
+  // sums in the same order as predict(t, x): the same bits.
+  const auto se_plan = make_plan(se, times);
+  REQUIRE(se_plan.size() == times.size());
+  // Full information: a slice holds the time weights predict(t, x) computes.
+  const FullInformation<FourierWind, ModeDecay> full(sc.wind);
+  const auto full_plan = make_plan(full, times);
+  const NoInformation none;
+  const auto none_plan = make_plan(none, times);
+  const Thermal thermal{ThermalParams{}};
+  const KnownWind<Thermal> known(thermal);
+  const auto known_plan = make_plan(known, times);
+  int checked = 0;
+  for (std::size_t k = 0; k < times.size(); ++k)
+    for (const Vec3& x : points) {
+      CHECK(se_plan[k].predict(x) == se.predict(times[k], x));
+      CHECK(full_plan[k].predict(x) == full.predict(times[k], x));
+      CHECK(none_plan[k].predict(x) == Vec3{});
+      CHECK(known_plan[k].predict(x) == thermal.velocity(x));
+      ++checked;
+    }
+  CHECK(checked == 20 * 64);
+
+  // The generic adaptor is predict(t, x) by construction.
+  const auto generic = make_generic_plan(full, times);
+  CHECK(generic[3].predict(points[0]) == full.predict(times[3], points[0]));
+
+  // Tabulated kernel: the slices read the table's fixed-lag slices, equal to
+  // its 2-D lookups to rounding (|dK| <= ~1e-16 per sample, the GP test's
+  // bound 1e-14 on K); the mean is a sum of 20 alpha_i K_i with |alpha| of
+  // order 1 here: measured 6e-17 v_c, bounded by 1e-13 v_c.
+  const WindParams& wp = sc.wind.params();
+  const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wp), 60.0, 40.0);
+  GaussianProcess<Tabulated<KolmogorovKernel>> gp(table, GpParams{});
+  sc.sample(gp);
+  const auto gp_plan = make_plan(gp, times);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < times.size(); ++k)
+    for (const Vec3& x : points) worst = std::max(worst, norm(gp_plan[k].predict(x) - gp.predict(times[k], x)));
+  MESSAGE("tabulated GP plan against predict(t, x): max |dw| = " << worst);
+  CHECK(worst < 1e-13);
+}
+
+TEST_CASE("a planner decides the same through a predictor's plan and the generic adaptor") {
+  Scene sc;
+  SUBCASE("no information") { same_decisions(NoInformation{}, sc.state, sc.t, 0.0); }
+  SUBCASE("known steady field") {
+    const Thermal thermal{ThermalParams{}};
+    same_decisions(KnownWind<Thermal>(thermal), GliderState{{3.0, 2.0, 10.0}, {1.0, 0.0, 0.0}, 0.0},
+                   0.0, 0.0);
+  }
+  SUBCASE("full information") {
+    const FullInformation<FourierWind, ModeDecay> full(sc.wind);
+    same_decisions(full, sc.state, sc.t, 0.0);
+  }
+  SUBCASE("Gaussian process, squared-exponential kernel (bit for bit)") {
+    GaussianProcess<SquaredExponentialKernel> gp(SquaredExponentialKernel{5.0, 20.0, 0.01},
+                                                 GpParams{});
+    sc.sample(gp);
+    same_decisions(gp, sc.state, sc.t, 0.0);
+  }
+  SUBCASE("Gaussian process, tabulated Kolmogorov kernel") {
+    // Winds equal to ~1e-13 (above): scores of 20 segments differ by far
+    // less than 1e-9 v_c^2, and no move or visit count changes.
+    const Tabulated<KolmogorovKernel> table(KolmogorovKernel(sc.wind.params()), 60.0, 40.0);
+    GaussianProcess<Tabulated<KolmogorovKernel>> gp(table, GpParams{});
+    sc.sample(gp);
+    same_decisions(gp, sc.state, sc.t, 1e-9);
+  }
+}
