@@ -107,3 +107,31 @@ void BM_MctsDecisionNoInformation(benchmark::State& state) {
 BENCHMARK(BM_MctsDecisionNoInformation)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace {
+
+// The same decisions with the segment flow map (plan/segment_map.hpp).
+soaring::MctsParams mapped(int playouts) {
+  soaring::MctsParams p;
+  p.playouts = playouts;
+  p.segment_map = true;
+  return p;
+}
+
+void BM_MctsDecisionGpMap(benchmark::State& state) {
+  run_decisions(state, scene().gp, mapped(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionGpMap)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_MctsDecisionFullMap(benchmark::State& state) {
+  static const soaring::FullPredictor full(scene().wind);
+  run_decisions(state, full, mapped(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionFullMap)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_MctsDecisionNoInformationMap(benchmark::State& state) {
+  run_decisions(state, soaring::NoInformation{}, mapped(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionNoInformationMap)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+}  // namespace

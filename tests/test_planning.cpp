@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +12,9 @@
 #include "soaring/kernel/squared_exponential.hpp"
 #include "soaring/kernel/tabulated.hpp"
 #include "soaring/plan/mcts.hpp"
+#include "soaring/plan/segment_map.hpp"
+#include "soaring/core/random.hpp"
+#include "soaring/dynamics/rk4.hpp"
 #include "soaring/predict/full_information.hpp"
 #include "soaring/predict/gaussian_process.hpp"
 #include "soaring/predict/known_wind.hpp"
@@ -177,4 +181,53 @@ TEST_CASE("a planner decides the same through a predictor's plan and the generic
     sc.sample(gp);
     same_decisions(gp, sc.state, sc.t, 1e-9);
   }
+}
+
+TEST_CASE("the segment flow map reproduces the held-wind flow") {
+  // Starts spread over the planner's range: airspeed 8-13 m/s, climb angle
+  // -14..+9 deg, any heading and bank level, winds of 1 m/s RMS. Reference:
+  // 8 RK4 steps of the segment (its own error ~1e-9). The bicubic table's
+  // error is measured at 2.6e-6 v_c^2 in energy on the default 32 x 32
+  // grid; the bound 1e-5 is 45x below the single-RK4-step error the map
+  // replaces (~5e-4, checked below as the contrast).
+  const Glider g;
+  SegmentMap<Glider> map(g, 0.5);
+  const CounterRng rng(3, RngDomain::user);
+  double worst_u = 0.0, worst_e = 0.0, worst_coarse = 0.0;
+  for (std::uint64_t i = 0; i < 4000; ++i) {
+    const double level = std::floor(9.0 * rng.uniform(i, 2)) - 4.0;
+    GliderState s{{50.0 * rng.uniform(i, 0), 50.0 * rng.uniform(i, 1), 20.0}, {}, level * g.params().bank_step()};
+    const double v = 0.8 + 0.5 * rng.uniform(i, 3), head = 6.283 * rng.uniform(i, 4),
+                 gam = -0.25 + 0.4 * rng.uniform(i, 5);
+    const Vec3 w{0.1 * rng.normal(i, 6), 0.1 * rng.normal(i, 7), 0.1 * rng.normal(i, 8)};
+    s.velocity = Vec3{v * std::cos(gam) * std::cos(head), v * std::cos(gam) * std::sin(head),
+                      v * std::sin(gam)} + w;
+    const auto held = [&w](const Vec3&, double) { return w; };
+    GliderState exact = s;
+    for (int k = 0; k < 8; ++k) exact = rk4_step(g, exact, 0.0, 0.5 / 8, held);
+    const GliderState coarse = rk4_step(g, s, 0.0, 0.5, held);
+    GliderState fast = s;
+    REQUIRE(map.fly(fast, w));
+    CHECK(fast.bank == s.bank);
+    worst_u = std::max(worst_u, norm(fast.velocity - exact.velocity));
+    worst_e = std::max(worst_e, std::abs(g.energy(fast, w) - g.energy(exact, w)));
+    worst_coarse = std::max(worst_coarse, std::abs(g.energy(coarse, w) - g.energy(exact, w)));
+  }
+  MESSAGE("segment map: max |du| " << worst_u << ", |d eps| " << worst_e
+                                   << "; one RK4 step: |d eps| " << worst_coarse);
+  CHECK(worst_u < 1e-5);
+  CHECK(worst_e < 1e-5);
+  CHECK(worst_coarse > 10.0 * worst_e);
+  // Off the grid (an airspeed of 40 m/s): false, the state unchanged.
+  GliderState far{{0.0, 0.0, 0.0}, {4.0, 0.0, 0.0}, 0.0};
+  const GliderState before = far;
+  CHECK_FALSE(map.fly(far, Vec3{}));
+  CHECK(far.position == before.position);
+  CHECK(far.velocity == before.velocity);
+  // The planner accepts the map for the Glider and rejects it with per-stage
+  // sampling.
+  MctsParams mp;
+  mp.segment_map = true;
+  mp.wind_sampling = WindSampling::per_stage;
+  CHECK_THROWS_AS(mp.validate(), soaring::invalid_argument);
 }

@@ -68,9 +68,11 @@ inline Moves allowed_moves(int level, int max_level) noexcept {
   return m;
 }
 
-// Bank level (in steps) of a bank angle [rad] on a step [rad].
+// Bank level (in steps) of a bank angle [rad] on a step [rad], rounded to
+// the nearest (floor(x + 1/2) compiles to one rounding instruction, where
+// lround is a library call; the planner asks at every segment).
 inline int bank_level(double bank, double step) noexcept {
-  return static_cast<int>(std::lround(bank / step));
+  return static_cast<int>(std::floor(bank / step + 0.5));
 }
 template <class S>
   requires requires(const S& s) { s.bank; }

@@ -61,6 +61,9 @@ class Glider {
  public:
   using Params = GliderParams;
   using State = GliderState;
+  // The acceleration depends on u - w only and commutes with rotations about
+  // the vertical (plan/segment_map.hpp tabulates segments on that basis).
+  static constexpr bool air_relative = true;
   // The held bank in the form the rates use.
   struct Control {
     double cos_bank = 1.0, sin_bank = 0.0;

@@ -39,8 +39,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -50,6 +52,7 @@
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/dynamics/rk4.hpp"
+#include "soaring/plan/segment_map.hpp"
 #include "soaring/predict/concepts.hpp"
 #include "soaring/predict/planning.hpp"
 
@@ -69,6 +72,12 @@ struct MctsParams {
   bool reuse_subtree = false;
   int segment_steps = 1;      // RK4 steps per planned segment
   WindSampling wind_sampling = WindSampling::segment_midpoint;
+  // Segments with the held wind from the tabulated flow map
+  // (plan/segment_map.hpp) instead of segment_steps RK4 steps, for
+  // AirRelativeDynamics; starts off its grid are integrated. Needs
+  // segment_midpoint sampling.
+  bool segment_map = false;
+  SegmentMapParams map{};
 
   static MctsParams paper() { return {}; }
   // The authors' code: depth 12 (at 1 s decisions), 1000 playouts.
@@ -87,6 +96,10 @@ struct MctsParams {
                     exploration, "a finite number >= 0");
     detail::require(segment_steps >= 1 && segment_steps <= 1000, "MctsParams.segment_steps",
                     segment_steps, "an integer in [1, 1000]");
+    detail::require(!segment_map || wind_sampling == WindSampling::segment_midpoint,
+                    "MctsParams.segment_map", segment_map,
+                    "false unless wind_sampling is segment_midpoint");
+    map.validate();
   }
 };
 
@@ -117,6 +130,18 @@ struct MctsDecision {
   int nodes = 0;              // tree size after the decision
 };
 
+namespace detail {
+// The planner's segment map, for the models that allow one.
+template <class D, bool = AirRelativeDynamics<D>>
+struct segment_map_slot {
+  using type = std::nullptr_t;
+};
+template <class D>
+struct segment_map_slot<D, true> {
+  using type = std::optional<SegmentMap<D>>;
+};
+}  // namespace detail
+
 template <class P, class D = Glider>
 class Mcts {
   static_assert(Predictor<P>,
@@ -143,6 +168,10 @@ class Mcts {
       log_table_[n] = std::sqrt(2.0 * std::log(static_cast<double>(n)));
       inv_sqrt_table_[n] = 1.0 / std::sqrt(static_cast<double>(n));
     }
+    if constexpr (AirRelativeDynamics<D>)
+      if (params_.segment_map) map_.emplace(dynamics_, interval_, params_.map);
+    detail::require(!params_.segment_map || AirRelativeDynamics<D>, "MctsParams.segment_map",
+                    params_.segment_map, "false for dynamics that are not AirRelativeDynamics");
   }
 
   [[nodiscard]] const MctsParams& params() const noexcept { return params_; }
@@ -244,12 +273,14 @@ class Mcts {
   // Integrates segment k (from time t0 + k interval) with the controls of
   // `s`, which holds the start state and receives the end state; returns the
   // end energy.
-  double fly_segment(int k, State& s) const {
+  double fly_segment(int k, State& s) {
     const int steps = params_.segment_steps;
     const double h = interval_ / steps;
     if (params_.wind_sampling == WindSampling::segment_midpoint) {
       const Vec3 w = plan_[static_cast<std::size_t>(k)].predict(
           s.position + s.velocity * (0.5 * interval_));
+      if constexpr (AirRelativeDynamics<D>)
+        if (map_ && map_->fly(s, w)) return dynamics_.energy(s, w);
       const auto held = [&w](const Vec3&, double) { return w; };
       for (int i = 0; i < steps; ++i) s = rk4_step(dynamics_, s, 0.0, h, held);
       return dynamics_.energy(s, w);
@@ -402,6 +433,7 @@ class Mcts {
   std::vector<int> path_;
   std::vector<double> times_;
   plan_t<P> plan_;
+  typename detail::segment_map_slot<D>::type map_{};
   const P* predictor_ = nullptr;
   double t0_ = 0.0;
   double start_energy_ = 0.0;
