@@ -10,7 +10,9 @@
 //           glider position, 5 m per segment (0.5 s at 10 m/s), heading a
 //           random walk, so all points lie within 100 m of the glider and
 //           successive ones share most of their stencil's cache lines.
-// update() is the per-decision cost per field (OMP_NUM_THREADS=1 and 2).
+// update() is the per-decision cost per field (OMP_NUM_THREADS=1 and 2);
+// *Reference: the same with FullInformationParams::lattice_fft =
+// LatticeFft::planes_double (the earlier path), for ratios in one run.
 
 #include <soaring/predict/full_information.hpp>
 
@@ -84,9 +86,12 @@ const std::vector<soaring::Vec3>& points(bool path) {
 }
 
 template <class Fi>
-void update_loop(benchmark::State& state) {
+void update_loop(benchmark::State& state,
+                 soaring::LatticeFft fft = soaring::LatticeFft::paired_float) {
   soaring::FourierWind w = field();
-  Fi fi(w);
+  soaring::FullInformationParams p;
+  p.lattice_fft = fft;
+  Fi fi(w, p);
   for (auto _ : state) {
     fi.update(w);
     benchmark::ClobberMemory();
@@ -101,10 +106,21 @@ void BM_FullInfoUpdateMode(benchmark::State& state) {
 }
 BENCHMARK(BM_FullInfoUpdateMode)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The earlier path (double LatticePlanes), the reference of the two above.
+void BM_FullInfoUpdateModeReference(benchmark::State& state) {
+  update_loop<ModeFi>(state, soaring::LatticeFft::planes_double);
+}
+BENCHMARK(BM_FullInfoUpdateModeReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_FullInfoUpdateScalar(benchmark::State& state) {
   update_loop<ScalarFi>(state);
 }
 BENCHMARK(BM_FullInfoUpdateScalar)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FullInfoUpdateScalarReference(benchmark::State& state) {
+  update_loop<ScalarFi>(state, soaring::LatticeFft::planes_double);
+}
+BENCHMARK(BM_FullInfoUpdateScalarReference)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Slice::predict at one lead (2.3 s: between nodes), arg 0 random, 1 path.
 template <class Fi>

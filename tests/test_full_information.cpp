@@ -180,6 +180,79 @@ TEST_CASE("LatticePlanes equals LatticeTransform") {
   }
 }
 
+TEST_CASE("LatticePairs equals LatticeTransform to float rounding") {
+  // Pair 0 = (u, v), pair 1 = (0.5 w, nothing): float passes of the pruned
+  // complex transform against the double 3-D transform. Float rounding of
+  // the inputs and of ~log2(M^3) passes: measured <= 2.3e-7 of the largest
+  // value for these cases; bound 2e-6.
+  for (int n : {6, 8, 16}) {
+    for (int os : {1, 2, 3}) {
+      const FourierWind w = test::make_wind(n, 5);
+      LatticeTransform lt(n, os, LatticeMethod::full_plan);
+      const GridField g = lt.transform(w);
+      LatticePairs pairs(n, os, 2);
+      std::vector<double> factor(static_cast<std::size_t>(w.lattice().max_n2()) + 1, 0.5);
+      auto scratch = pairs.make_scratch();
+      pairs.load(0, w, {0, {}}, {1, {}}, scratch);
+      pairs.load(1, w, {2, factor}, {}, scratch);
+      const int m = n * os;
+      const std::size_t mm = static_cast<std::size_t>(m) * m;
+      auto buf = detail::fftw_floats(2 * mm);
+      double err = 0.0, largest = 0.0, imag_zero = 0.0;
+      for (int i = 0; i < m; ++i) {
+        pairs.plane(0, i, scratch, buf.get());
+        for (std::size_t j = 0; j < mm; ++j) {
+          const double u = g.component(0)[i * mm + j], v = g.component(1)[i * mm + j];
+          err = std::max({err, std::abs(buf[2 * j] - u), std::abs(buf[2 * j + 1] - v)});
+          largest = std::max({largest, std::abs(u), std::abs(v)});
+        }
+        pairs.plane(1, i, scratch, buf.get());
+        for (std::size_t j = 0; j < mm; ++j) {
+          const double ww = g.component(2)[i * mm + j];
+          err = std::max(err, std::abs(buf[2 * j] - 0.5 * ww));
+          imag_zero = std::max(imag_zero, static_cast<double>(std::abs(buf[2 * j + 1])));
+        }
+      }
+      CAPTURE(n);
+      CAPTURE(os);
+      CAPTURE(err / largest);
+      CHECK(err <= 2e-6 * largest);
+      CHECK(imag_zero <= 2e-6 * largest);  // the missing part is zero to rounding
+    }
+  }
+}
+
+TEST_CASE("FullInformation paired-float lattice equals the double-precision one to float rounding") {
+  // Same interpolant and storage, lattices from float (LatticePairs) and
+  // double (LatticePlanes) transforms: the difference is the float FFT's
+  // rounding, measured <= 1.3e-7 (ModeDecay) and 1.2e-7 (ScalarDecay) of
+  // the field RMS at N = 32; bound 1e-6, as for the float storage.
+  FourierWind w = test::make_wind(32, 13, 16.0);
+  w.advance(2.0);
+  FullInformationParams ref;
+  ref.lattice_fft = LatticeFft::planes_double;
+  const ModeFi fast(w), slow(w, ref);
+  const ScalarFi sfast(w), sslow(w, ref);
+  const auto xs = test::random_points(400, w.box_length(), 19);
+  for (double s : {0.0, 2.3, 7.0, 10.5}) {
+    const double e = relative_rms(predictions(fast, fast.time() + s, xs),
+                                  predictions(slow, slow.time() + s, xs));
+    const double es = relative_rms(predictions(sfast, sfast.time() + s, xs),
+                                   predictions(sslow, sslow.time() + s, xs));
+    CAPTURE(s);
+    MESSAGE("paired float vs double lattice at lead " << s << ": " << e << " (scalar " << es
+                                                      << ")");
+    CHECK(e <= 1e-6);
+    CHECK(es <= 1e-6);
+  }
+  CHECK_THROWS_AS(ModeFi(w, [] {
+                    FullInformationParams p;
+                    p.lattice_fft = static_cast<LatticeFft>(7);
+                    return p;
+                  }()),
+                  soaring::invalid_argument);
+}
+
 TEST_CASE("FullInformation lattice at lead 0 equals the field to the interpolation error") {
   // Measured RMS error relative to the field's RMS (600 random points,
   // tau_c = 32 s, oversample 2): N = 16 (32^3 points): tricubic 1.34%,
@@ -216,7 +289,8 @@ TEST_CASE("FullInformation lattice at lead 0 equals the field to the interpolati
 TEST_CASE("FullInformation lattice float storage costs only float rounding") {
   // Against GridField (the same 32^3 lattice in double, same Catmull-Rom
   // interpolant): the difference is float rounding of the stored values and
-  // weights, and of the 64-term sum (measured 9.1e-8 of the field RMS).
+  // weights, of the 64-term sum and of the float FFT (LatticePairs):
+  // measured 1.1e-7 of the field RMS (9.1e-8 with the double LatticePlanes).
   // Bound 1e-6: far below the 0.9% interpolation error it accompanies.
   const FourierWind w = test::make_wind(16, 2);
   const ModeFi fi(w);

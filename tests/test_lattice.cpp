@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -113,4 +114,39 @@ TEST_CASE("interpolation is periodic") {
   for (Interpolation how : {Interpolation::trilinear, Interpolation::tricubic}) {
     CHECK(norm(g.velocity(x, how) - g.velocity(x + Vec3{L, -L, 2 * L}, how)) < 1e-12);
   }
+}
+
+TEST_CASE("the pruned transform equals FFTW's full 3-D plan") {
+  // Same 1-D transforms of the same nonzero lines, in double: measured
+  // bit-identical for N = 64 (oversample 1 and 2); asserted to rounding of
+  // the FFT, 1e-14 of the largest value (N = 6, 10: N / 2 odd).
+  for (int n : {6, 8, 10, 16}) {
+    for (int os : {1, 2, 3}) {
+      auto w = make_wind(n, 23, 16.0);
+      w.advance(1.5);
+      LatticeTransform pruned(n, os), full(n, os, LatticeMethod::full_plan);
+      CHECK(pruned.method() == LatticeMethod::pruned);
+      const GridField a = pruned.transform(w), b = full.transform(w);
+      double err = 0.0, largest = 0.0;
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t i = 0; i < a.component(c).size(); ++i) {
+          err = std::max(err, std::abs(a.component(c)[i] - b.component(c)[i]));
+          largest = std::max(largest, std::abs(b.component(c)[i]));
+        }
+      CAPTURE(n);
+      CAPTURE(os);
+      CHECK(err <= 1e-14 * largest);
+      // Reusing the buffers (their zero padding must survive a transform).
+      w.advance(0.5);
+      GridField a2(pruned.grid_size(), w.box_length());
+      pruned.transform(w, a2);
+      const GridField b2 = full.transform(w);
+      double err2 = 0.0;
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t i = 0; i < a2.component(c).size(); ++i)
+          err2 = std::max(err2, std::abs(a2.component(c)[i] - b2.component(c)[i]));
+      CHECK(err2 <= 1e-14 * largest);
+    }
+  }
+  CHECK_THROWS_AS(LatticeTransform(8, 1, static_cast<LatticeMethod>(5)), soaring::invalid_argument);
 }

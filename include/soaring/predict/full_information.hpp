@@ -104,6 +104,16 @@ struct ModeDecay {};
 
 enum class SpatialLookup { lattice, direct };
 
+// How the lattice path computes its lattices (both deterministic; they differ
+// by float rounding, tests/test_full_information.cpp).
+enum class LatticeFft {
+  // LatticePairs: float transforms, two real fields per complex transform.
+  paired_float,
+  // LatticePlanes: one double c2r per real field (the earlier path, kept as
+  // a reference for tests and benchmarks).
+  planes_double,
+};
+
 // Runtime parameters of FullInformation (SI; SPEC 5).
 struct FullInformationParams {
   // Most time nodes of the lattice path (bounds memory: J x 3 floats per point).
@@ -111,6 +121,8 @@ struct FullInformationParams {
 
   // Lattice (fast, interpolated) or direct mode sum (exact, slow).
   SpatialLookup lookup = SpatialLookup::lattice;
+  // Transforms of the lattice path.
+  LatticeFft lattice_fft = LatticeFft::paired_float;
   // Lattice points per mode and axis: the grid is (oversample N)^3. 1..4.
   // 2 is needed for ~1% error (1: 8% tricubic, SPEC 5).
   int oversample = 2;
@@ -131,6 +143,10 @@ struct FullInformationParams {
     detail::require(lookup == SpatialLookup::lattice || lookup == SpatialLookup::direct,
                     "FullInformationParams.lookup", static_cast<int>(lookup),
                     "SpatialLookup::lattice or SpatialLookup::direct");
+    detail::require(lattice_fft == LatticeFft::paired_float ||
+                        lattice_fft == LatticeFft::planes_double,
+                    "FullInformationParams.lattice_fft", static_cast<int>(lattice_fft),
+                    "LatticeFft::paired_float or LatticeFft::planes_double");
     detail::require(oversample >= 1 && oversample <= 4, "FullInformationParams.oversample",
                     oversample, "1, 2, 3 or 4");
     detail::require(interpolation == Interpolation::tricubic ||
@@ -332,7 +348,10 @@ class FullInformation {
       stride_ = 3 * nodes_;
       inv_h_ = m_ / field.box_length();
       inv_m_ = 1.0 / m_;
-      planes_ = LatticePlanes(field.n(), params_.oversample, nodes_);
+      if (params_.lattice_fft == LatticeFft::planes_double)
+        planes_ = LatticePlanes(field.n(), params_.oversample, nodes_);
+      else
+        pairs_ = LatticePairs(field.n(), params_.oversample, (stride_ + 1) / 2);
       // +16: the stencil reads 16 floats from a 12-float window.
       store_.assign(static_cast<std::size_t>(g_) * g_ * g_ * stride_ + 16, 0.0f);
     }
@@ -421,7 +440,7 @@ class FullInformation {
   [[nodiscard]] int grid_size() const noexcept { return m_; }
   // Bytes held by the lattice path: the float storage and the FFT spectra.
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return store_.size() * sizeof(float) + planes_.bytes();
+    return store_.size() * sizeof(float) + planes_.bytes() + pairs_.bytes();
   }
   // Changes with every update().
   [[nodiscard]] std::uint64_t generation() const noexcept { return generation_; }
@@ -528,6 +547,10 @@ class FullInformation {
   }
 
   void build_lattice(const Field& field) {
+    if (params_.lattice_fft == LatticeFft::paired_float) {
+      build_lattice_pairs(field);
+      return;
+    }
     const bool par = detail::fi_parallel_ok();
     int threads = 1;
 #if defined(_OPENMP)
@@ -568,6 +591,102 @@ class FullInformation {
     LatticePlanes::PlaneScratch plane;
     std::vector<double> values;  // [node][component][y][z] of one plane
   };
+
+  // The paired-float path: item k = 3 j + c (node j, component c) is the
+  // real part of pair k / 2 if k is even, else its imaginary part, so a
+  // pair's two values land side by side in the stored [node][component]
+  // floats.
+  void build_lattice_pairs(const Field& field) {
+    const bool par = detail::fi_parallel_ok();
+    int threads = 1;
+#if defined(_OPENMP)
+    if (par) threads = omp_get_max_threads();
+#endif
+    const int pairs = pairs_.pairs();
+    const std::size_t plane = 2 * static_cast<std::size_t>(m_) * m_;
+    if (static_cast<int>(pair_scratch_.size()) < threads)
+      pair_scratch_.resize(static_cast<std::size_t>(threads));
+    for (auto& s : pair_scratch_)
+      if (!s.values) {
+        s.fft = pairs_.make_scratch();
+        s.values = detail::fftw_floats(plane * pairs);
+      }
+    const auto part = [&](int item) {
+      LatticePairs::Part p;
+      if (item >= stride_) return p;
+      p.component = item % 3;
+      if (!factors_.empty()) p.factor = factors_[static_cast<std::size_t>(item / 3)];
+      return p;
+    };
+    (void)par;
+#if defined(_OPENMP)
+#pragma omp parallel if (par)
+#endif
+    {
+#if defined(_OPENMP)
+      const int tid = omp_get_thread_num();
+#pragma omp for schedule(static)
+#else
+      const int tid = 0;
+#endif
+      for (int p = 0; p < pairs; ++p)
+        pairs_.load(p, field, part(2 * p), part(2 * p + 1), pair_scratch_[tid].fft);
+#if defined(_OPENMP)
+#pragma omp for schedule(static)
+#endif
+      for (int i = 0; i < m_; ++i) {
+        PairScratch& s = pair_scratch_[tid];
+        for (int p = 0; p < pairs; ++p) pairs_.plane(p, i, s.fft, s.values.get() + p * plane);
+        store_plane(i, s.values.get());
+      }
+    }
+  }
+
+  struct PairScratch {
+    LatticePairs::Scratch fft;
+    detail::FftwFloatBuffer values;  // [pair][y][z][re, im] of one plane
+  };
+
+  // Plane x = i of every item (values: the pairs' planes) into the stored
+  // planes (i + 1 and its periodic ghost copies); each stored point's
+  // stride_ floats are written together.
+  void store_plane(int i, const float* values) {
+    int targets[4];
+    int count = 0;
+    targets[count++] = i + 1;
+    if (i == m_ - 1) targets[count++] = 0;
+    if (i == 0) targets[count++] = m_ + 1;
+    if (i == 1) targets[count++] = m_ + 2;
+    for (int t = 0; t < count; ++t)
+      for (int gy = 0; gy < g_; ++gy) {
+        const int y = gy == 0 ? m_ - 1 : (gy > m_ ? gy - m_ - 1 : gy - 1);
+        const float* src = values + 2 * static_cast<std::size_t>(y) * m_;
+        float* dst = store_.data() + point(targets[t], gy, 0);
+        if (stride_ == 12)
+          store_row<12>(src, dst);
+        else if (stride_ == 3)
+          store_row<3>(src, dst);
+        else
+          store_row<0>(src, dst);
+      }
+  }
+
+  // One stored z-row: dst[gz * S + k] = item k at z(gz) = gz - 1 wrapped
+  // (S = stride_; S_fixed > 0 unrolls it).
+  template <int S_fixed>
+  void store_row(const float* src, float* dst) const noexcept {
+    const int s = S_fixed > 0 ? S_fixed : stride_;
+    const std::size_t plane = 2 * static_cast<std::size_t>(m_) * m_;
+    const auto put = [&](int gz, int z) {
+      float* d = dst + static_cast<std::size_t>(gz) * s;
+      const float* v = src + 2 * z;
+      for (int k = 0; k < s; ++k) d[k] = v[(k >> 1) * plane + (k & 1)];
+    };
+    put(0, m_ - 1);
+    for (int gz = 1; gz <= m_; ++gz) put(gz, gz - 1);
+    put(m_ + 1, 0);
+    put(m_ + 2, 1);
+  }
 
   // Grid plane x = i of every node into the stored planes (i + 1 and its
   // periodic ghost copies): all 3 J values of the plane first, then each
@@ -718,8 +837,10 @@ class FullInformation {
   int m_ = 0, g_ = 0, stride_ = 0;
   double inv_h_ = 1.0, inv_m_ = 1.0;
   LatticePlanes planes_;
+  LatticePairs pairs_;
   std::vector<float> store_;
   std::vector<ThreadScratch> scratch_;
+  std::vector<PairScratch> pair_scratch_;
 };
 
 static_assert(Predictor<FullInformation<FourierWind, ModeDecay>>,

@@ -1,17 +1,29 @@
 #pragma once
-// The Fourier field on a lattice by FFTW complex-to-real transforms
-// (SPEC section 3): one plan transforms all three components at once onto the
-// N^3 grid or an oversampled (sN)^3 grid (zero padding). Lattice values equal
-// the direct mode sum to rounding (tests/test_lattice.cpp).
+// The Fourier field on a lattice by FFTW transforms (docs/wind.md): all
+// three components on the N^3 grid or an oversampled (sN)^3 grid (zero
+// padding). Lattice values equal the direct mode sum to rounding
+// (tests/test_lattice.cpp).
 //
-// Plans are created once per grid size and cached process-wide; FFTW's
-// planner is not thread-safe, so creation is serialised by a mutex, while
-// execution (new-array interface) runs concurrently on separate buffers.
+// LatticeTransform does the zero-padded 3-D c2r as its three 1-D passes and
+// skips the zero lines of the padded input (LatticeMethod::pruned, the
+// default), or runs FFTW's full 3-D plan (LatticeMethod::full_plan, the
+// earlier path, kept as a reference). LatticePlanes (double) and
+// LatticePairs (float, two real fields per complex transform) stream the
+// lattice plane by plane for callers with their own storage layout.
+//
+// Every plan is made with FFTW_ESTIMATE: FFTW's heuristic choice depends only
+// on the problem, not on timings, so the same plan (and the same bits) comes
+// out in every run. (Wisdom from FFTW_MEASURE planning of the same problems
+// in the same process would change that choice: the library never creates
+// any.) Plans are cached process-wide; FFTW's planner is not thread-safe, so
+// creation is serialised by a mutex, while execution (new-array interface)
+// runs concurrently on separate buffers.
 
 #include <fftw3.h>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -75,23 +87,153 @@ inline std::shared_ptr<const FftwPlan> c2r_plan(int m) {
   return plan;
 }
 
+// RAII owner of a single-precision FFTW plan (same rules as FftwPlan).
+class FftwfPlan {
+ public:
+  FftwfPlan(fftwf_plan p, FftwPlan::adopt_lock_tag) : plan_(p) {
+    if (plan_ == nullptr) throw std::runtime_error("soaring: FFTW (float) plan creation failed");
+  }
+  FftwfPlan(const FftwfPlan&) = delete;
+  FftwfPlan& operator=(const FftwfPlan&) = delete;
+  ~FftwfPlan() {
+    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    fftwf_destroy_plan(plan_);
+  }
+  [[nodiscard]] fftwf_plan get() const noexcept { return plan_; }
+
+ private:
+  fftwf_plan plan_;
+};
+
+struct FftwfDeleter {
+  void operator()(float* p) const noexcept { fftwf_free(p); }
+};
+using FftwFloatBuffer = std::unique_ptr<float[], FftwfDeleter>;
+
+// fftwf_malloc'ed (SIMD-aligned) floats, zeroed.
+inline FftwFloatBuffer fftw_floats(std::size_t count) {
+  auto* p = static_cast<float*>(fftwf_malloc(sizeof(float) * (count == 0 ? 1 : count)));
+  if (p == nullptr) throw std::bad_alloc();
+  std::fill(p, p + count, 0.0f);
+  return FftwFloatBuffer(p);
+}
+
+// Position of frequency v in [-m/2, m/2) in FFT order (negative ones at the end).
+[[nodiscard]] constexpr std::size_t fft_slot(int v, int m) noexcept {
+  return static_cast<std::size_t>(v < 0 ? v + m : v);
+}
+
+// Distance (complex numbers) between successive x of the x-pass buffers of
+// `lines` lines: padded by 8 so that the M points of a line do not all fall
+// into the same cache set (N zs is a power of two for the usual N).
+[[nodiscard]] constexpr std::size_t x_pass_stride(std::size_t lines) noexcept { return lines + 8; }
+
+// The three 1-D passes of LatticeTransform's pruned zero-padded c2r, for an
+// N-mode field on M points (zs = N / 2 planes kz = 0 .. N/2 - 1, N rows ky in
+// FFT order, the row ky = -N/2 empty):
+//   x: out-of-place backward c2c along x of the N zs lines of a
+//      [x (M)][ky (N)][kz (zs)] buffer (x stride x_pass_stride(N zs)) into
+//      one of the same shape;
+//   y: out-of-place backward c2c along y of the zs columns of a
+//      [y (M)][kz (zs)] plane into the first zs columns of a
+//      [y (M)][kz (M/2 + 1)] plane;
+//   z: c2r along z of that plane's M rows into an [y][z] real plane, input
+//      preserved, so the columns zs .. M/2 stay zero from construction on.
+struct PrunedC2rPlans {
+  std::shared_ptr<const FftwPlan> x, y, z;
+};
+
+inline std::shared_ptr<const PrunedC2rPlans> pruned_c2r_plans(int m, int n) {
+  std::mutex& mutex = fftw_planner_mutex();
+  static std::map<std::pair<int, int>, std::shared_ptr<const PrunedC2rPlans>> cache;
+  const std::unique_lock<std::mutex> lock(mutex);
+  auto it = cache.find({m, n});
+  if (it != cache.end()) return it->second;
+  const int zs = n / 2, half = m / 2 + 1;
+  const std::size_t lines = static_cast<std::size_t>(n) * zs, xs = x_pass_stride(lines);
+  auto xin = fftw_doubles(2 * m * xs), xout = fftw_doubles(2 * m * xs);
+  auto yin = fftw_doubles(2 * static_cast<std::size_t>(m) * zs);
+  auto work = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
+  auto real = fftw_doubles(static_cast<std::size_t>(m) * m);
+  const auto cplx = [](const FftwDoubleBuffer& b) { return reinterpret_cast<fftw_complex*>(b.get()); };
+  auto plans = std::make_shared<PrunedC2rPlans>();
+  {
+    const int l = static_cast<int>(lines), st = static_cast<int>(xs);
+    const fftw_iodim dim{m, st, st};
+    const fftw_iodim loop{l, 1, 1};
+    plans->x = std::make_shared<const FftwPlan>(
+        fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD, FFTW_ESTIMATE),
+        FftwPlan::adopt_lock_tag{});
+  }
+  {
+    const fftw_iodim dim{m, zs, half};
+    const fftw_iodim loop{zs, 1, 1};
+    plans->y = std::make_shared<const FftwPlan>(
+        fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, FFTW_ESTIMATE),
+        FftwPlan::adopt_lock_tag{});
+  }
+  {
+    const fftw_iodim dim{m, 1, 1};
+    const fftw_iodim loop{m, half, m};
+    plans->z = std::make_shared<const FftwPlan>(
+        fftw_plan_guru_dft_c2r(1, &dim, 1, &loop, cplx(work), real.get(),
+                               FFTW_ESTIMATE | FFTW_PRESERVE_INPUT),
+        FftwPlan::adopt_lock_tag{});
+  }
+  cache.emplace(std::pair<int, int>{m, n}, plans);
+  return plans;
+}
+
 }  // namespace detail
+
+// How LatticeTransform computes the lattice. Both give the direct mode sum to
+// rounding (tests/test_lattice.cpp).
+enum class LatticeMethod {
+  // The 1-D passes of the zero-padded transform, skipping its zero lines, one
+  // component and one x-plane at a time (small buffers, written straight
+  // into the GridField).
+  pruned,
+  // FFTW's 3-D c2r plan of the full padded half spectrum of all three
+  // components (the earlier path; a reference for tests and benchmarks).
+  full_plan,
+};
 
 class LatticeTransform {
  public:
   // Grid of (oversample * N)^3 points for an N-mode field.
-  explicit LatticeTransform(int n, int oversample = 1) : n_(n), oversample_(oversample) {
+  explicit LatticeTransform(int n, int oversample = 1,
+                            LatticeMethod method = LatticeMethod::pruned)
+      : n_(n), oversample_(oversample), method_(method) {
     detail::require(n >= 4 && n % 2 == 0, "LatticeTransform n", n, "an even integer >= 4");
     detail::require(oversample >= 1 && oversample <= 4, "LatticeTransform oversample",
                     oversample, "1, 2, 3 or 4");
+    detail::require(method == LatticeMethod::pruned || method == LatticeMethod::full_plan,
+                    "LatticeTransform method", static_cast<int>(method),
+                    "LatticeMethod::pruned or LatticeMethod::full_plan");
     m_ = n * oversample;
-    complex_count_ = static_cast<std::size_t>(m_) * m_ * (m_ / 2 + 1);
-    in_ = detail::fftw_doubles(2 * 3 * complex_count_);
-    plan_ = detail::c2r_plan(m_);
+    if (method_ == LatticeMethod::full_plan) {
+      complex_count_ = static_cast<std::size_t>(m_) * m_ * (m_ / 2 + 1);
+      in_ = detail::fftw_doubles(2 * 3 * complex_count_);
+      plan_ = detail::c2r_plan(m_);
+    } else {
+      const std::size_t zs = static_cast<std::size_t>(n_ / 2), half = m_ / 2 + 1;
+      const std::size_t compact = m_ * detail::x_pass_stride(static_cast<std::size_t>(n_) * zs);
+      // Zeroed once: fill_compact() writes only the live lines, the passes
+      // never write their inputs, so the padding stays zero.
+      xin_ = detail::fftw_doubles(2 * compact);
+      xout_ = detail::fftw_doubles(2 * compact);
+      yin_ = detail::fftw_doubles(2 * static_cast<std::size_t>(m_) * zs);
+      work_ = detail::fftw_doubles(2 * static_cast<std::size_t>(m_) * half);
+      std::fill(xin_.get(), xin_.get() + 2 * compact, 0.0);
+      std::fill(yin_.get(), yin_.get() + 2 * static_cast<std::size_t>(m_) * zs, 0.0);
+      std::fill(work_.get(), work_.get() + 2 * static_cast<std::size_t>(m_) * half, 0.0);
+      pruned_ = detail::pruned_c2r_plans(m_, n_);
+    }
   }
 
   [[nodiscard]] int grid_size() const noexcept { return m_; }
   [[nodiscard]] int oversample() const noexcept { return oversample_; }
+  [[nodiscard]] LatticeMethod method() const noexcept { return method_; }
 
   // The field's current values on the grid.
   [[nodiscard]] GridField transform(const FourierWind& wind) {
@@ -108,12 +250,70 @@ class LatticeTransform {
     if (out.m() != m_)
       detail::throw_invalid("LatticeTransform: output grid m", out.m(),
                             "equal to the transform's grid size " + detail::to_text(m_));
-    fill_input(wind);
-    fftw_execute_dft_c2r(plan_->get(), complex_in(), out.data());
+    if (method_ == LatticeMethod::full_plan) {
+      fill_input(wind);
+      fftw_execute_dft_c2r(plan_->get(), complex_in(), out.data());
+      return;
+    }
+    const std::size_t mm = static_cast<std::size_t>(m_) * m_;
+    const std::size_t zs = static_cast<std::size_t>(n_ / 2);
+    const std::size_t plane = detail::x_pass_stride(static_cast<std::size_t>(n_) * zs);
+    const std::size_t block = (n_ / 2) * zs;                      // rows ky >= 0 (or < 0)
+    auto* xin = reinterpret_cast<fftw_complex*>(xin_.get());
+    auto* xout = reinterpret_cast<fftw_complex*>(xout_.get());
+    auto* yin = reinterpret_cast<fftw_complex*>(yin_.get());
+    auto* work = reinterpret_cast<fftw_complex*>(work_.get());
+    for (int c = 0; c < 3; ++c) {
+      fill_compact(wind, c);
+      fftw_execute_dft(pruned_->x->get(), xin, xout);
+      double* dst = out.component(c).data();
+      for (int i = 0; i < m_; ++i) {
+        auto* src = xout + static_cast<std::size_t>(i) * plane;
+        if (m_ == n_) {  // the plane is the y-pass input as it stands
+          fftw_execute_dft(pruned_->y->get(), src, work);
+        } else {
+          // Rows ky = 0 .. N/2 - 1 to y = ky, rows ky = -N/2 .. -1 to y = M + ky.
+          std::copy(src[0], src[0] + 2 * block, yin_.get());
+          std::copy(src[block], src[block] + 2 * block,
+                    yin_.get() + 2 * static_cast<std::size_t>(m_ - n_ / 2) * zs);
+          fftw_execute_dft(pruned_->y->get(), yin, work);
+        }
+        fftw_execute_dft_c2r(pruned_->z->get(), work, dst + static_cast<std::size_t>(i) * mm);
+      }
+    }
   }
 
  private:
   fftw_complex* complex_in() noexcept { return reinterpret_cast<fftw_complex*>(in_.get()); }
+
+  // Component c's half spectrum into xin_ ([kx][ky][kz], FFT order in kx and
+  // ky): every slot of the live cube but (0, 0, 0), which stays zero.
+  void fill_compact(const FourierWind& wind, int c) {
+    double* in = xin_.get();
+    const ModeLattice& lat = wind.lattice();
+    const int k = lat.kmax(), n = n_, zs = n_ / 2;
+    const std::size_t xs = detail::x_pass_stride(static_cast<std::size_t>(n) * zs);
+    const auto slot = [&](int nx, int ny, int nz) {
+      return 2 * (detail::fft_slot(nx, m_) * xs + detail::fft_slot(ny, n) * zs + nz);
+    };
+    const auto re = wind.real_part(c);
+    const auto im = wind.imag_part(c);
+    // Source order (nx fastest): the scattered writes cost less than scattered reads.
+    for (int nz = 0; nz <= k; ++nz)
+      for (int ny = -k; ny <= k; ++ny)
+        for (int nx = -k; nx <= k; ++nx) {
+          if (!lat.live(nx, ny, nz)) continue;
+          const std::size_t src = lat.index(nx, ny, nz);
+          const std::size_t dst = slot(nx, ny, nz);
+          in[dst] = re[src];
+          in[dst + 1] = im[src];
+          if (nz == 0) {  // the c2c passes need both halves of the nz = 0 plane
+            const std::size_t mirror = slot(-nx, -ny, 0);
+            in[mirror] = re[src];
+            in[mirror + 1] = -im[src];
+          }
+        }
+  }
 
   void fill_input(const FourierWind& wind) {
     double* in = in_.get();
@@ -146,9 +346,14 @@ class LatticeTransform {
   }
 
   int n_ = 0, oversample_ = 1, m_ = 0;
+  LatticeMethod method_ = LatticeMethod::pruned;
+  // full_plan
   std::size_t complex_count_ = 0;
   detail::FftwDoubleBuffer in_;
   std::shared_ptr<const detail::FftwPlan> plan_;
+  // pruned
+  detail::FftwDoubleBuffer xin_, xout_, yin_, work_;
+  std::shared_ptr<const detail::PrunedC2rPlans> pruned_;
 };
 
 namespace detail {
@@ -350,6 +555,234 @@ class LatticePlanes {
   int n_ = 0, m_ = 0, rows_ = 0, zs_ = 0, sources_ = 0;
   std::vector<detail::FftwDoubleBuffer> spectra_;  // [source][component]
   std::shared_ptr<const detail::FftwPlan> x_plan_, y_plan_, z_plan_;
+};
+
+namespace detail {
+
+// Plans of LatticePairs (float, same mutex and lifetime rules as c2r_plan),
+// for an N-mode field on M points; spectra in FFT order along every axis
+// (N slots each, the slot of -N/2 empty):
+//   x: out-of-place backward c2c along x of the N^2 lines of an
+//      [x (M)][ky (N)][kz (N)] buffer (x stride x_pass_stride(N^2)) into one
+//      of the same shape;
+//   y: out-of-place backward c2c along y of N / 2 columns of a
+//      [y (M)][kz (N)] plane into N / 2 columns of an [y (M)][z (M)] plane,
+//      run twice: columns kz >= 0 to z = kz, kz < 0 to z = M + kz (the
+//      other columns stay zero from construction on);
+//   z: out-of-place backward c2c along z of that plane's M rows.
+struct PairPlans {
+  std::shared_ptr<const FftwfPlan> x, y, z;
+};
+
+inline std::shared_ptr<const PairPlans> pair_plans(int m, int n) {
+  std::mutex& mutex = fftw_planner_mutex();
+  static std::map<std::pair<int, int>, std::shared_ptr<const PairPlans>> cache;
+  const std::unique_lock<std::mutex> lock(mutex);
+  auto it = cache.find({m, n});
+  if (it != cache.end()) return it->second;
+  const std::size_t lines = static_cast<std::size_t>(n) * n, xs = x_pass_stride(lines);
+  const std::size_t mm = static_cast<std::size_t>(m) * m;
+  auto xin = fftw_floats(2 * m * xs), xout = fftw_floats(2 * m * xs);
+  auto yin = fftw_floats(2 * static_cast<std::size_t>(m) * n);
+  auto work = fftw_floats(2 * mm), out = fftw_floats(2 * mm);
+  const auto cplx = [](const FftwFloatBuffer& b) { return reinterpret_cast<fftwf_complex*>(b.get()); };
+  auto plans = std::make_shared<PairPlans>();
+  const auto adopt = [](fftwf_plan p) {
+    return std::make_shared<const FftwfPlan>(p, FftwPlan::adopt_lock_tag{});
+  };
+  {
+    const int l = static_cast<int>(lines), st = static_cast<int>(xs);
+    const fftw_iodim dim{m, st, st};
+    const fftw_iodim loop{l, 1, 1};
+    plans->x = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD,
+                                         FFTW_ESTIMATE));
+  }
+  {
+    // The second run starts N / 2 complex floats in: SIMD-aligned like the
+    // first only if N / 2 is even.
+    const unsigned flags = FFTW_ESTIMATE | (n % 4 == 0 ? 0u : static_cast<unsigned>(FFTW_UNALIGNED));
+    const fftw_iodim dim{m, n, m};
+    const fftw_iodim loop{n / 2, 1, 1};
+    plans->y = adopt(
+        fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, flags));
+  }
+  {
+    const fftw_iodim dim{m, 1, 1};
+    const fftw_iodim loop{m, m, m};
+    plans->z = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(work), cplx(out), FFTW_BACKWARD,
+                                         FFTW_ESTIMATE));
+  }
+  cache.emplace(std::pair<int, int>{m, n}, plans);
+  return plans;
+}
+
+}  // namespace detail
+
+// The (oversample N)^3 lattice of real fields taken two at a time ("pairs"),
+// in single precision, produced one x-plane at a time (as LatticePlanes).
+// Each pair is one complex field a + i b whose spectrum is A + i B over the
+// whole mode cube, so one complex transform yields two real ones and every
+// pass is a c2c (FFTW's fastest kind); the three 1-D passes skip the zero
+// lines of the padded input. For callers that keep the values in float
+// anyway (FullInformation): float transforms move half the bytes and fill
+// twice the SIMD lanes, and their rounding (measured in
+// tests/test_full_information.cpp) stays far below the interpolation error.
+//
+// Threads: load() of different pairs (each with its own Scratch) and
+// plane() calls (each with its own Scratch) may run concurrently; plane()
+// after all the load()s it reads. Nothing is allocated after construction
+// but by make_scratch().
+class LatticePairs {
+ public:
+  // Per-thread buffers of load() and plane().
+  class Scratch {
+   public:
+    Scratch() = default;
+
+   private:
+    friend class LatticePairs;
+    Scratch(int m, int n)
+        : xin_(detail::fftw_floats(2 * m * detail::x_pass_stride(static_cast<std::size_t>(n) * n))),
+          yin_(detail::fftw_floats(2 * static_cast<std::size_t>(m) * n)),
+          work_(detail::fftw_floats(2 * static_cast<std::size_t>(m) * m)),
+          m_(m),
+          n_(n) {}
+    // Zero but for the live slots, which every load() rewrites, and the
+    // passes never write their inputs: the padding stays zero.
+    detail::FftwFloatBuffer xin_, yin_, work_;
+    int m_ = 0, n_ = 0;
+  };
+
+  // One real field of a pair: component `component` (-1: none, zero) of a
+  // field's modes, each times factor[|n|^2] (an empty span: unscaled).
+  struct Part {
+    int component = -1;
+    std::span<const double> factor{};
+  };
+
+  LatticePairs() = default;
+  // `pairs` pairs of real fields of an N-mode field on (oversample N)^3 points.
+  LatticePairs(int n, int oversample, int pairs) : n_(n), pairs_(pairs) {
+    detail::require(n >= 4 && n % 2 == 0, "LatticePairs n", n, "an even integer >= 4");
+    detail::require(oversample >= 1 && oversample <= 4, "LatticePairs oversample", oversample,
+                    "1, 2, 3 or 4");
+    detail::require(pairs >= 1, "LatticePairs pairs", pairs, "an integer >= 1");
+    m_ = n * oversample;
+    xs_ = detail::x_pass_stride(static_cast<std::size_t>(n) * n);
+    spectra_.reserve(static_cast<std::size_t>(pairs));
+    for (int i = 0; i < pairs; ++i) spectra_.push_back(detail::fftw_floats(2 * m_ * xs_));
+    zeros_.assign(ModeLattice(n).size(), 0.0);
+    plans_ = detail::pair_plans(m_, n_);
+  }
+
+  [[nodiscard]] int grid_size() const noexcept { return m_; }
+  [[nodiscard]] int pairs() const noexcept { return pairs_; }
+  // Bytes held (the pairs' spectra after the x-pass).
+  [[nodiscard]] std::size_t bytes() const noexcept {
+    return spectra_.size() * 2 * m_ * xs_ * sizeof(float);
+  }
+  [[nodiscard]] Scratch make_scratch() const { return Scratch(m_, n_); }
+
+  // Pair `pair` := re + i im, both parts from the wind's modes, transformed
+  // along x. The wind is anything with FourierWind's mode accessors
+  // (lattice(), n(), real_part(), imag_part(), squared_index()).
+  template <class Wind>
+  void load(int pair, const Wind& wind, const Part& re, const Part& im, Scratch& scratch) {
+    detail::require(pair >= 0 && pair < pairs_, "LatticePairs::load pair", pair,
+                    "in [0, pairs())");
+    detail::require(re.component >= -1 && re.component < 3 && im.component >= -1 &&
+                        im.component < 3,
+                    "LatticePairs::load component", std::max(re.component, im.component),
+                    "-1 (none), 0, 1 or 2");
+    if (wind.n() != n_)
+      detail::throw_invalid("LatticePairs::load wind n", wind.n(),
+                            "equal to the pairs' n = " + detail::to_text(n_));
+    const auto& lat = wind.lattice();
+    if (lat.size() > zeros_.size())
+      detail::throw_invalid("LatticePairs::load wind.lattice().size()", lat.size(),
+                            "<= ModeLattice(n).size()");
+    for (const Part* part : {&re, &im})
+      if (!part->factor.empty() &&
+          part->factor.size() < static_cast<std::size_t>(lat.max_n2()) + 1)
+        detail::throw_invalid("LatticePairs::load factor.size()", part->factor.size(),
+                              ">= max |n|^2 + 1, or 0");
+    if (scratch.m_ != m_ || scratch.n_ != n_) scratch = make_scratch();
+    float* in = scratch.xin_.get();
+    const int k = lat.kmax(), n = n_;
+    const auto slot = [&](int nx, int ny, int nz) {
+      return 2 * (detail::fft_slot(nx, m_) * xs_ + detail::fft_slot(ny, n) * n +
+                  detail::fft_slot(nz, n));
+    };
+    const std::uint32_t* n2 = wind.squared_index().data();
+    // A missing part reads zeros (a zero factor), an unscaled one unit factors.
+    const std::vector<double>& zeros = zeros_;
+    struct Source {
+      const double *re, *im, *factor;
+      bool scaled;
+    };
+    const auto source = [&](const Part& p) {
+      if (p.component < 0) return Source{zeros.data(), zeros.data(), nullptr, false};
+      return Source{wind.real_part(p.component).data(), wind.imag_part(p.component).data(),
+                    p.factor.empty() ? nullptr : p.factor.data(), !p.factor.empty()};
+    };
+    const Source sa = source(re), sb = source(im);
+    const auto part_of = [&](const Source& p, std::size_t src, double& a, double& b) {
+      const double f = p.scaled ? p.factor[n2[src]] : 1.0;
+      a = f * p.re[src];
+      b = f * p.im[src];
+    };
+    // Source order (nx fastest). Every mode n of the half lattice gives the
+    // slots n and -n: Z(n) = A(n) + i B(n), Z(-n) = conj A(n) + i conj B(n).
+    for (int nz = 0; nz <= k; ++nz)
+      for (int ny = -k; ny <= k; ++ny)
+        for (int nx = -k; nx <= k; ++nx) {
+          if (!lat.live(nx, ny, nz)) continue;
+          const std::size_t src = lat.index(nx, ny, nz);
+          double ar, ai, br, bi;
+          part_of(sa, src, ar, ai);
+          part_of(sb, src, br, bi);
+          const std::size_t d = slot(nx, ny, nz), e = slot(-nx, -ny, -nz);
+          in[d] = static_cast<float>(ar - bi);
+          in[d + 1] = static_cast<float>(ai + br);
+          in[e] = static_cast<float>(ar + bi);
+          in[e + 1] = static_cast<float>(br - ai);
+        }
+    auto* out = reinterpret_cast<fftwf_complex*>(spectra_[static_cast<std::size_t>(pair)].get());
+    fftwf_execute_dft(plans_->x->get(), reinterpret_cast<fftwf_complex*>(in), out);
+  }
+
+  // Pair `pair` on the plane x = i h: out[2 (j M + l)] = re and
+  // out[2 (j M + l) + 1] = im at (i h, j h, l h). `out` must hold 2 M^2
+  // floats and come from fftwf_malloc (SIMD alignment, as the plans').
+  void plane(int pair, int i, Scratch& scratch, float* out) const {
+    if (scratch.m_ != m_ || scratch.n_ != n_) scratch = make_scratch();
+    const auto* src = reinterpret_cast<const fftwf_complex*>(
+                          spectra_[static_cast<std::size_t>(pair)].get()) +
+                      static_cast<std::size_t>(i) * xs_;
+    // FFTW's new-array execute takes non-const inputs; these passes are
+    // out-of-place c2c and do not write them.
+    auto* plane_in = const_cast<fftwf_complex*>(src);
+    auto* yin = reinterpret_cast<fftwf_complex*>(scratch.yin_.get());
+    auto* work = reinterpret_cast<fftwf_complex*>(scratch.work_.get());
+    const std::size_t half_rows = static_cast<std::size_t>(n_ / 2) * n_;
+    if (m_ != n_) {
+      // Rows ky = 0 .. N/2 - 1 to y = ky, rows ky = -N/2 .. -1 to y = M + ky.
+      std::copy(src[0], src[0] + 2 * half_rows, scratch.yin_.get());
+      std::copy(src[half_rows], src[half_rows] + 2 * half_rows,
+                scratch.yin_.get() + 2 * static_cast<std::size_t>(m_ - n_ / 2) * n_);
+      plane_in = yin;
+    }
+    fftwf_execute_dft(plans_->y->get(), plane_in, work);
+    fftwf_execute_dft(plans_->y->get(), plane_in + n_ / 2, work + (m_ - n_ / 2));
+    fftwf_execute_dft(plans_->z->get(), work, reinterpret_cast<fftwf_complex*>(out));
+  }
+
+ private:
+  int n_ = 0, m_ = 0, pairs_ = 0;
+  std::size_t xs_ = 0;
+  std::vector<double> zeros_;  // the modes of a missing part
+  std::vector<detail::FftwFloatBuffer> spectra_;
+  std::shared_ptr<const detail::PairPlans> plans_;
 };
 
 }  // namespace soaring
