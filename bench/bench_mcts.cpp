@@ -110,11 +110,14 @@ BENCHMARK(BM_MctsDecisionNoInformation)->Arg(10000)->Unit(benchmark::kMillisecon
 
 namespace {
 
-// The same decisions with the segment flow map (plan/segment_map.hpp).
-soaring::MctsParams mapped(int playouts) {
+// The same decisions with the planner's approximations: the segment flow map
+// (plan/segment_map.hpp) alone, and with the 10 m wind grid
+// (plan/wind_grid.hpp) as well.
+soaring::MctsParams mapped(int playouts, double grid = 0.0) {
   soaring::MctsParams p;
   p.playouts = playouts;
   p.segment_map = true;
+  p.wind_grid.spacing = grid;
   return p;
 }
 
@@ -123,11 +126,25 @@ void BM_MctsDecisionGpMap(benchmark::State& state) {
 }
 BENCHMARK(BM_MctsDecisionGpMap)->Arg(10000)->Unit(benchmark::kMillisecond);
 
-void BM_MctsDecisionFullMap(benchmark::State& state) {
+void BM_MctsDecisionGpFast(benchmark::State& state) {
+  run_decisions(state, scene().gp, mapped(static_cast<int>(state.range(0)), 10.0));
+}
+BENCHMARK(BM_MctsDecisionGpFast)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+const soaring::FullPredictor& full_predictor() {
   static const soaring::FullPredictor full(scene().wind);
-  run_decisions(state, full, mapped(static_cast<int>(state.range(0))));
+  return full;
+}
+
+void BM_MctsDecisionFullMap(benchmark::State& state) {
+  run_decisions(state, full_predictor(), mapped(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionFullMap)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_MctsDecisionFullFast(benchmark::State& state) {
+  run_decisions(state, full_predictor(), mapped(static_cast<int>(state.range(0)), 10.0));
+}
+BENCHMARK(BM_MctsDecisionFullFast)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionNoInformationMap(benchmark::State& state) {
   run_decisions(state, soaring::NoInformation{}, mapped(static_cast<int>(state.range(0))));

@@ -13,6 +13,7 @@
 #include "soaring/kernel/tabulated.hpp"
 #include "soaring/plan/mcts.hpp"
 #include "soaring/plan/segment_map.hpp"
+#include "soaring/plan/wind_grid.hpp"
 #include "soaring/core/random.hpp"
 #include "soaring/dynamics/rk4.hpp"
 #include "soaring/predict/full_information.hpp"
@@ -230,4 +231,58 @@ TEST_CASE("the segment flow map reproduces the held-wind flow") {
   mp.segment_map = true;
   mp.wind_sampling = WindSampling::per_stage;
   CHECK_THROWS_AS(mp.validate(), soaring::invalid_argument);
+}
+
+TEST_CASE("the wind grid interpolates a plan's winds near the glider") {
+  // A GP over 10 s of samples of an N = 16 field (correlation length ~50 m):
+  // trilinear interpolation on a 10 m grid errs by ~h^2/8 |d2w/dx2|, a few
+  // per cent of the wind's RMS at worst; bound 8% of the field RMS over the
+  // queries, and the RMS error below 2%. Points beyond the box are answered
+  // by the plan exactly; a new decision refills every node it uses.
+  Scene sc;
+  const Tabulated<KolmogorovKernel> table(KolmogorovKernel(sc.wind.params()), 60.0, 40.0);
+  GaussianProcess<Tabulated<KolmogorovKernel>> gp(table, GpParams{});
+  sc.sample(gp);
+  const std::vector<double> times = planned_times(sc.t, 20);
+  const auto plan = make_plan(gp, times);
+  WindGrid<plan_t<decltype(gp)>> grid;
+  const double h = 1.0;  // 10 m in l_c
+  grid.reset(plan, times.size(), sc.state.position, 1.0, 0.5, h, 1.25);
+  const CounterRng rng(9, RngDomain::user);
+  double sq = 0.0, ref = 0.0, worst = 0.0;
+  int n = 0;
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    const std::size_t k = i % times.size();
+    const double reach = 0.5 * static_cast<double>(k + 1);  // where slice k's points lie
+    const Vec3 x = sc.state.position + Vec3{reach * (2.0 * rng.uniform(i, 0) - 1.0),
+                                            reach * (2.0 * rng.uniform(i, 1) - 1.0),
+                                            0.2 * reach * (2.0 * rng.uniform(i, 2) - 1.0)};
+    const Vec3 exact = plan[k].predict(x);
+    const Vec3 fast = grid.predict(k, x);
+    sq += norm_squared(fast - exact);
+    ref += norm_squared(exact);
+    worst = std::max(worst, norm(fast - exact));
+    ++n;
+  }
+  const double rms = std::sqrt(ref / n);
+  MESSAGE("wind grid 10 m: RMS error " << std::sqrt(sq / n) / rms << ", max " << worst / rms
+                                       << " of the wind RMS " << rms << " v_c");
+  CHECK(grid.outside() == 0);
+  CHECK(grid.filled() > 0);
+  CHECK(std::sqrt(sq / n) < 0.02 * rms);
+  CHECK(worst < 0.08 * rms);
+  // Far away: the plan's own value, exactly.
+  const Vec3 far = sc.state.position + Vec3{40.0, 0.0, 0.0};
+  CHECK(grid.predict(3, far) == plan[3].predict(far));
+  CHECK(grid.outside() == 1);
+  // On a node the grid holds the plan's value (to float rounding).
+  const Vec3 node = sc.state.position + Vec3{-(0.5 * 4 * 1.25 + h), -(0.5 * 4 * 1.25 + h),
+                                             -(0.25 * (0.5 * 4 * 1.25 + h) + h)};
+  CHECK(norm(grid.predict(3, node) - plan[3].predict(node)) < 1e-6);
+  // A new decision with another plan (the GP after one more sample): no
+  // value of the old one survives.
+  gp.observe(sc.t + 0.5, sc.state.position, Vec3{0.3, -0.2, 0.4});
+  const auto plan2 = make_plan(gp, times);
+  grid.reset(plan2, times.size(), sc.state.position, 1.0, 0.5, h, 1.25);
+  CHECK(norm(grid.predict(3, node) - plan2[3].predict(node)) < 1e-6);
 }

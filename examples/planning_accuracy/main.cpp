@@ -1,135 +1,203 @@
-// Planning accuracy: the planner's coarse integration (one RK4 step per
-// 0.5 s segment, the predicted wind held at the segment's midpoint) against
-// fine integration (10 RK4 steps per segment, the predictor at every stage).
+// Planning accuracy: the fast planner (segment flow map, wind grid) and the
+// default coarse planner against the reference planner (fine integration: 10
+// RK4 steps per segment with the predictor at every stage, no grid), in
+// situations taken from real flights.
 //
-// Situations: gliders flown at random for 25 s in an N = 64 field, each
-// with a GP over its last M samples (a custom Pilot: random moves that also
-// fill a GP). In each situation:
-//   paths      the predicted energy gain of 20 random 10 s move sequences,
-//              coarse vs fine (Mcts::evaluate): the integration error alone;
-//   decisions  a full MCTS decision each way: is the move the same, and how
-//              far apart are the expected gains.
-// Prints a summary (docs/planning.md).
+// For each tau_c (32 s and frozen) and each predictor (the Gaussian process
+// over the glider's last M samples, and full information), `situations`
+// gliders fly at random for 25 s in an N = 64 field; in each situation one
+// decision is planned by
+//   reference A   the reference planner, playout seed s;
+//   reference B   the reference planner, another playout seed: how often the
+//                 reference agrees with itself (the noise floor);
+//   coarse        the default planner (one RK4 step per segment);
+//   fast          the planner with the approximations (--grid spacing).
+// Reported per cell: how often B, coarse and fast choose A's move, and the
+// error of each one's expected gain for its chosen move against A's value of
+// that move, relative to the spread (max - min) of A's root values. Prints a
+// Markdown table (docs/planning.md); --csv writes one row per situation.
 //
-//   planning_accuracy [--situations 40] [--playouts 2000] [--memory 40] [--tau-c 32] [--seed 1]
+//   planning_accuracy [--situations 50] [--playouts 10000] [--memory 40] [--grid 10] [--seed 1]
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace {
 
+using namespace soaring;
+
 // Random moves, and a GP that observes every sample: a Pilot of our own.
 struct SamplingRandomPilot {
-  using dynamics_type = soaring::Glider;
-  soaring::RandomPilot<soaring::Glider> random;
-  soaring::PartialPredictor gp;
-  void observe(double t, const soaring::Vec3& x, const soaring::Vec3& w) { gp.observe(t, x, w); }
-  int decide(double t, const soaring::GliderState& s, std::uint64_t k) const {
+  using dynamics_type = Glider;
+  RandomPilot<Glider> random;
+  PartialPredictor gp;
+  void observe(double t, const Vec3& x, const Vec3& w) { gp.observe(t, x, w); }
+  int decide(double t, const GliderState& s, std::uint64_t k) const {
     return random.decide(t, s, k);
   }
 };
 
+struct Outcome {
+  MctsDecision d;
+  double seconds = 0.0;
+};
+
+template <class P>
+Outcome plan(const Glider& glider, const MctsParams& mp, std::uint64_t seed, std::uint64_t id,
+             const GliderState& s, const P& predictor, double t) {
+  Mcts<P> m(glider, mp, seed, id);
+  const auto c0 = std::chrono::steady_clock::now();
+  Outcome o{m.decide(s, predictor, t, 0), 0.0};
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  return o;
+}
+
+struct Cell {
+  int n = 0, agree_b = 0, agree_coarse = 0, agree_fast = 0;
+  double err_b = 0.0, err_coarse = 0.0, err_fast = 0.0, max_fast = 0.0;
+  double t_ref = 0.0, t_coarse = 0.0, t_fast = 0.0;
+};
+
+// |o's expected gain - A's value of o's move| / spread of A's root values.
+double relative_error(const MctsDecision& a, const MctsDecision& o) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, va = 0.0;
+  for (int c = 0; c < a.children; ++c) {
+    lo = std::min(lo, a.values[c]);
+    hi = std::max(hi, a.values[c]);
+    if (a.moves[c] == o.move) va = a.values[c];
+  }
+  return hi > lo ? std::abs(o.expected_gain - va) / (hi - lo) : 0.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"soaring planning_accuracy: coarse vs fine planning integration"};
-  int situations = 40, memory = 40;
-  soaring::MctsParams coarse;
-  coarse.playouts = 2000;
-  soaring::WindParams wind_params;
-  wind_params.seed = 1;
-  app.add_option("--situations", situations, "glider situations")->check(CLI::Range(1, 100000));
-  app.add_option("--playouts", coarse.playouts, "MCTS playouts per decision");
-  app.add_option("--memory", memory, "GP memory M");
-  app.add_option("--tau-c", wind_params.tau_c, "correlation time [s]");
-  app.add_option("--seed", wind_params.seed, "random seed");
+  CLI::App app{"soaring planning_accuracy: fast and coarse planners against the reference"};
+  int situations = 50, memory = 40, playouts = 10000;
+  double grid = 10.0;
+  std::uint64_t seed = 1;
+  std::string csv;
+  app.add_option("--situations", situations, "situations per tau_c and predictor")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--playouts", playouts, "MCTS playouts per decision")->check(CLI::Range(1, 10000000));
+  app.add_option("--memory", memory, "GP memory M")->check(CLI::Range(1, 200));
+  app.add_option("--grid", grid, "wind grid spacing of the fast planner [m] (0: none)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--seed", seed, "random seed");
+  app.add_option("--csv", csv, "write one row per situation to this CSV");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    using namespace soaring;
-    using Clock = std::chrono::steady_clock;
     const Glider glider;
-    coarse.validate();
-    MctsParams fine = coarse;
-    fine.segment_steps = glider.params().steps_per_decision();
-    fine.wind_sampling = WindSampling::per_stage;
+    MctsParams coarse;
+    coarse.playouts = playouts;
+    MctsParams reference = coarse;
+    reference.segment_steps = glider.params().steps_per_decision();
+    reference.wind_sampling = WindSampling::per_stage;
+    MctsParams fast = coarse;
+    fast.segment_map = true;
+    fast.wind_grid.spacing = grid;
+    fast.validate();
+    reference.validate();
     GpParams gp;
     gp.memory = memory;
-    FourierWind wind(wind_params);
-    const PartialKernel table = partial_kernel_table(wind_params, glider.params(), coarse, memory);
-    Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
-    for (int i = 0; i < situations; ++i) {
-      const auto id = static_cast<std::uint64_t>(i);
-      flight.add(SamplingRandomPilot{RandomPilot(glider, wind_params.seed, id),
-                                     PartialPredictor(table, gp)},
-                 initial_state(glider, wind.box_length(), wind_params.seed, id));
-    }
-    flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
+    gp.validate();
     const double l = glider.params().scales.length();
     const double t = glider.params().scales.time_to_nd(25.0);
 
-    double path_sq = 0.0, path_max = 0.0, spread_sq = 0.0;
-    int path_count = 0, same = 0;
-    double gain_diff = 0.0, coarse_s = 0.0, fine_s = 0.0;
-    const CounterRng rng(wind_params.seed, RngDomain::user);
-    for (int i = 0; i < situations; ++i) {
-      // The sample of 25 s, as the flight would take it next.
-      auto& pilot = std::get<SamplingRandomPilot>(flight.pilot(static_cast<std::size_t>(i)));
-      const GliderState& s = flight.state(static_cast<std::size_t>(i));
-      pilot.gp.observe(t, s.position, wind.velocity(s.position));
-      Mcts<PartialPredictor> mc(glider, coarse, wind_params.seed, static_cast<std::uint64_t>(i));
-      Mcts<PartialPredictor> mf(glider, fine, wind_params.seed, static_cast<std::uint64_t>(i));
-      // Paths.
-      std::vector<double> gains;
-      for (int p = 0; p < 20; ++p) {
-        std::vector<int> moves;
-        int level = bank_level(s, glider.params());
-        for (int k = 0; k < coarse.depth; ++k) {
-          const Moves m = allowed_moves(level, max_bank_level(glider.params()));
-          const double u = rng.uniform(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p),
-                                       static_cast<std::uint64_t>(k));
-          const int move = m.move[std::min(m.count - 1, static_cast<int>(u * m.count))];
-          level += move;
-          moves.push_back(move);
-        }
-        const double gc = mc.evaluate(s, pilot.gp, t, moves);
-        const double gf = mf.evaluate(s, pilot.gp, t, moves);
-        path_sq += (gc - gf) * (gc - gf);
-        path_max = std::max(path_max, std::abs(gc - gf));
-        ++path_count;
-        gains.push_back(gf);
-      }
-      double mean = 0.0;
-      for (double g : gains) mean += g / gains.size();
-      for (double g : gains) spread_sq += (g - mean) * (g - mean) / gains.size();
-      // Decisions.
-      const auto c0 = Clock::now();
-      const MctsDecision dc = mc.decide(s, pilot.gp, t, 0);
-      const auto c1 = Clock::now();
-      const MctsDecision df = mf.decide(s, pilot.gp, t, 0);
-      const auto c2 = Clock::now();
-      coarse_s += std::chrono::duration<double>(c1 - c0).count();
-      fine_s += std::chrono::duration<double>(c2 - c1).count();
-      same += dc.move == df.move ? 1 : 0;
-      gain_diff += std::abs(dc.expected_gain - df.expected_gain);
-      std::fprintf(stderr, "\r  situation %d / %d", i + 1, situations);
+    std::FILE* rows = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
+    if (!csv.empty() && rows == nullptr) {
+      std::fprintf(stderr, "planning_accuracy: cannot write %s\n", csv.c_str());
+      return 2;
     }
-    std::fprintf(stderr, "\n");
-    std::printf("situations: %d (N = %d, tau_c = %g s, M = %d, %d playouts)\n", situations,
-                wind_params.n, wind_params.tau_c, memory, coarse.playouts);
-    std::printf("paths: RMS |coarse - fine| predicted gain %.4f m (max %.4f m) over %d paths;\n"
-                "       spread of the gains between paths (RMS) %.3f m\n",
-                l * std::sqrt(path_sq / path_count), l * path_max, path_count,
-                l * std::sqrt(spread_sq / situations));
-    std::printf("decisions: same move in %d / %d; mean |coarse - fine| expected gain %.4f m\n",
-                same, situations, l * gain_diff / situations);
-    std::printf("time per decision: coarse %.1f ms, fine %.1f ms\n", 1e3 * coarse_s / situations,
-                1e3 * fine_s / situations);
+    if (rows)
+      std::fprintf(rows,
+                   "tau_c_s,predictor,situation,move_a,move_b,move_coarse,move_fast,"
+                   "gain_a_m,gain_fast_m,spread_m,err_b,err_coarse,err_fast\n");
+
+    std::printf("| tau_c | predictor | situations | B agrees with A | coarse agrees | fast agrees "
+                "| mean error B / coarse / fast (of the spread) | max error fast | ms per decision "
+                "reference / coarse / fast |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    for (const double tau : {32.0, WindParams::frozen}) {
+      WindParams wp;
+      wp.seed = seed;
+      wp.tau_c = tau;
+      FourierWind wind(wp);
+      const PartialKernel table = partial_kernel_table(wp, glider.params(), coarse, memory);
+      Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
+      for (int i = 0; i < situations; ++i) {
+        const auto id = static_cast<std::uint64_t>(i);
+        flight.add(SamplingRandomPilot{RandomPilot(glider, seed, id), PartialPredictor(table, gp)},
+                   initial_state(glider, wind.box_length(), seed, id));
+      }
+      flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
+      FullPredictor full(wind, full_information_params(glider.params(), coarse));
+      for (int which = 0; which < 2; ++which) {
+        Cell cell;
+        for (int i = 0; i < situations; ++i) {
+          const auto id = static_cast<std::uint64_t>(i);
+          auto& pilot = std::get<SamplingRandomPilot>(flight.pilot(id));
+          const GliderState& s = flight.state(id);
+          if (which == 0) pilot.gp.observe(t, s.position, wind.velocity(s.position));
+          Outcome a, b, c, f;
+          if (which == 0) {
+            a = plan(glider, reference, seed, id, s, pilot.gp, t);
+            b = plan(glider, reference, seed + 1000003, id, s, pilot.gp, t);
+            c = plan(glider, coarse, seed, id, s, pilot.gp, t);
+            f = plan(glider, fast, seed, id, s, pilot.gp, t);
+          } else {
+            a = plan(glider, reference, seed, id, s, full, t);
+            b = plan(glider, reference, seed + 1000003, id, s, full, t);
+            c = plan(glider, coarse, seed, id, s, full, t);
+            f = plan(glider, fast, seed, id, s, full, t);
+          }
+          const double eb = relative_error(a.d, b.d), ec = relative_error(a.d, c.d),
+                       ef = relative_error(a.d, f.d);
+          ++cell.n;
+          cell.agree_b += b.d.move == a.d.move;
+          cell.agree_coarse += c.d.move == a.d.move;
+          cell.agree_fast += f.d.move == a.d.move;
+          cell.err_b += eb;
+          cell.err_coarse += ec;
+          cell.err_fast += ef;
+          cell.max_fast = std::max(cell.max_fast, ef);
+          cell.t_ref += a.seconds + b.seconds;
+          cell.t_coarse += c.seconds;
+          cell.t_fast += f.seconds;
+          double lo = 1e300, hi = -1e300;
+          for (int k = 0; k < a.d.children; ++k) {
+            lo = std::min(lo, a.d.values[k]);
+            hi = std::max(hi, a.d.values[k]);
+          }
+          if (rows)
+            std::fprintf(rows, "%g,%s,%d,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", tau,
+                         which == 0 ? "gp" : "full", i, a.d.move, b.d.move, c.d.move, f.d.move,
+                         l * a.d.expected_gain, l * f.d.expected_gain, l * (hi - lo), eb, ec, ef);
+          std::fprintf(stderr, "\r  tau_c %g s, %s: situation %d / %d", tau,
+                       which == 0 ? "GP" : "full", i + 1, situations);
+        }
+        std::fprintf(stderr, "\n");
+        const double n = cell.n;
+        std::printf("| %s | %s | %d | %.1f%% | %.1f%% | %.1f%% | %.2f%% / %.2f%% / %.2f%% | %.1f%% "
+                    "| %.0f / %.1f / %.1f |\n",
+                    std::isinf(tau) ? "frozen" : (std::to_string(static_cast<int>(tau)) + " s").c_str(),
+                    which == 0 ? "GP" : "full", cell.n, 100.0 * cell.agree_b / n,
+                    100.0 * cell.agree_coarse / n, 100.0 * cell.agree_fast / n,
+                    100.0 * cell.err_b / n, 100.0 * cell.err_coarse / n, 100.0 * cell.err_fast / n,
+                    100.0 * cell.max_fast, 1e3 * cell.t_ref / (2.0 * n), 1e3 * cell.t_coarse / n,
+                    1e3 * cell.t_fast / n);
+        std::fflush(stdout);
+      }
+    }
+    if (rows) std::fclose(rows);
   } catch (const soaring::invalid_argument& e) {
     std::fprintf(stderr, "planning_accuracy: %s\n", e.what());
     return 2;

@@ -72,7 +72,9 @@ class Glider {
   explicit Glider(const GliderParams& params = {}) : params_((params.validate(), params)) {
     cl_ = params_.lift_coefficient;
     cd_ = params_.drag_coefficient;
-    const int max = params_.max_bank_level();
+    inv_step_ = 1.0 / params_.bank_step();
+    max_level_ = params_.max_bank_level();
+    const int max = max_level_;
     for (int l = -max; l <= max; ++l) {
       const double b = l * params_.bank_step();
       trig_.push_back({std::cos(b), std::sin(b)});
@@ -83,8 +85,8 @@ class Glider {
 
   // cos and sin of the state's bank (tabulated for the whole levels).
   [[nodiscard]] Control control(const GliderState& s) const noexcept {
-    const int max = params_.max_bank_level();
-    const int l = bank_level(s.bank, params_.bank_step());
+    const int max = max_level_;
+    const int l = level(s);
     if (std::abs(l) <= max && l * params_.bank_step() == s.bank)
       return trig_[static_cast<std::size_t>(l + max)];
     return {std::cos(s.bank), std::sin(s.bank)};
@@ -155,11 +157,11 @@ class Glider {
 
   // Bank moves -1, 0, +1 steps; at the limit only the ones that stay inside.
   [[nodiscard]] Moves moves(const GliderState& s) const noexcept {
-    return allowed_moves(level(s), params_.max_bank_level());
+    return allowed_moves(level(s), max_level_);
   }
   [[nodiscard]] Moves all_moves() const noexcept { return allowed_moves(0, 1); }
   [[nodiscard]] bool allowed(const GliderState& s, int move) const noexcept {
-    return std::abs(move) <= 1 && std::abs(level(s) + move) <= params_.max_bank_level();
+    return std::abs(move) <= 1 && std::abs(level(s) + move) <= max_level_;
   }
   // A move that would leave the limit holds the bank.
   [[nodiscard]] int hold(const GliderState& s, int move) const noexcept {
@@ -214,7 +216,7 @@ class Glider {
 
   // Bank level + max level: 0 .. bank_levels() - 1.
   [[nodiscard]] int control_index(const GliderState& s) const noexcept {
-    return level(s) + params_.max_bank_level();
+    return level(s) + max_level_;
   }
   [[nodiscard]] int control_count() const noexcept { return params_.bank_levels(); }
   [[nodiscard]] double bank(const GliderState& s) const noexcept { return s.bank; }
@@ -224,12 +226,14 @@ class Glider {
   [[nodiscard]] const Scales& scales() const noexcept { return params_.scales; }
 
  private:
+  // floor(bank / step + 1/2) with the division done once (planner hot path).
   [[nodiscard]] int level(const GliderState& s) const noexcept {
-    return bank_level(s.bank, params_.bank_step());
+    return static_cast<int>(std::floor(s.bank * inv_step_ + 0.5));
   }
 
   GliderParams params_;
-  double cl_ = 1.0, cd_ = 1.0 / 15.0;
+  double cl_ = 1.0, cd_ = 1.0 / 15.0, inv_step_ = 1.0;
+  int max_level_ = 4;
   std::vector<Control> trig_;  // cos and sin of the levels -max .. max
 };
 

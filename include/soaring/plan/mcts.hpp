@@ -53,6 +53,7 @@
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/dynamics/rk4.hpp"
 #include "soaring/plan/segment_map.hpp"
+#include "soaring/plan/wind_grid.hpp"
 #include "soaring/predict/concepts.hpp"
 #include "soaring/predict/planning.hpp"
 
@@ -78,6 +79,10 @@ struct MctsParams {
   // segment_midpoint sampling.
   bool segment_map = false;
   SegmentMapParams map{};
+  // Segment winds from a lazily filled local grid of the plan's winds
+  // (plan/wind_grid.hpp; spacing 0: the plan at every query). Needs
+  // segment_midpoint sampling.
+  WindGridParams wind_grid{};
 
   static MctsParams paper() { return {}; }
   // The authors' code: depth 12 (at 1 s decisions), 1000 playouts.
@@ -100,6 +105,10 @@ struct MctsParams {
                     "MctsParams.segment_map", segment_map,
                     "false unless wind_sampling is segment_midpoint");
     map.validate();
+    wind_grid.validate();
+    detail::require(wind_grid.spacing == 0.0 || wind_sampling == WindSampling::segment_midpoint,
+                    "MctsParams.wind_grid.spacing", wind_grid.spacing,
+                    "0 unless wind_sampling is segment_midpoint");
   }
 };
 
@@ -170,6 +179,7 @@ class Mcts {
     }
     if constexpr (AirRelativeDynamics<D>)
       if (params_.segment_map) map_.emplace(dynamics_, interval_, params_.map);
+    grid_spacing_ = dynamics_.scales().length_to_nd(params_.wind_grid.spacing);
     detail::require(!params_.segment_map || AirRelativeDynamics<D>, "MctsParams.segment_map",
                     params_.segment_map, "false for dynamics that are not AirRelativeDynamics");
   }
@@ -184,13 +194,15 @@ class Mcts {
     dynamics_.validate(s);
     detail::require(std::isfinite(t), "Mcts::decide t", t, "a finite time");
     ++stamp_;
-    prepare(predictor, t);
+    prepare(predictor, t, s);
     start_energy_ = dynamics_.energy(s, predictor.predict(t, s.position));
     if (params_.reuse_subtree && chosen_ >= 0) reroot();
     if (!params_.reuse_subtree || nodes_.empty() ||
         dynamics_.control_index(nodes_[0].state) != dynamics_.control_index(s)) {
       nodes_.clear();
       nodes_.emplace_back();
+      hot_.assign(1, Hot{});
+      meta_.assign(1, Meta{});
     }
     Node& root = nodes_[0];
     root.state = s;
@@ -200,6 +212,13 @@ class Mcts {
     root.depth = 0;
 
     for (int p = 0; p < params_.playouts; ++p) playout(decision, static_cast<std::uint64_t>(p));
+    // The search ran on hot_ and meta_; the nodes carry the statistics too.
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      nodes_[i].value = hot_[i].value;
+      nodes_[i].visits = hot_[i].visits;
+      nodes_[i].first_child = hot_[i].first_child;
+      nodes_[i].child_count = meta_[i].child_count;
+    }
 
     MctsDecision out;
     const Node& r = nodes_[0];
@@ -239,7 +258,7 @@ class Mcts {
     detail::require(moves.size() <= static_cast<std::size_t>(params_.depth),
                     "Mcts::evaluate moves.size()", static_cast<double>(moves.size()),
                     "<= MctsParams.depth");
-    prepare(predictor, t);
+    prepare(predictor, t, s);
     const double start = dynamics_.energy(s, predictor.predict(t, s.position));
     State x = s;
     double end = start;
@@ -260,7 +279,7 @@ class Mcts {
 
  private:
   // The plan for this decision's segment midpoint times (predict/planning.hpp).
-  void prepare(const P& predictor, double t) {
+  void prepare(const P& predictor, double t, const State& s) {
     t0_ = t;
     predictor_ = &predictor;
     if (params_.wind_sampling != WindSampling::segment_midpoint) return;
@@ -268,6 +287,14 @@ class Mcts {
     times_.resize(d);
     for (std::size_t k = 0; k < d; ++k) times_[k] = t + (static_cast<double>(k) + 0.5) * interval_;
     plan_into(predictor, times_, plan_);
+    if (grid_spacing_ > 0.0)
+      grid_.reset(plan_, d, s.position, norm(s.velocity), interval_, grid_spacing_,
+                  params_.wind_grid.reach_factor);
+  }
+
+  [[nodiscard]] Vec3 segment_wind(int k, const Vec3& x) {
+    const auto kk = static_cast<std::size_t>(k);
+    return grid_spacing_ > 0.0 ? grid_.predict(kk, x) : plan_[kk].predict(x);
   }
 
   // Integrates segment k (from time t0 + k interval) with the controls of
@@ -277,8 +304,7 @@ class Mcts {
     const int steps = params_.segment_steps;
     const double h = interval_ / steps;
     if (params_.wind_sampling == WindSampling::segment_midpoint) {
-      const Vec3 w = plan_[static_cast<std::size_t>(k)].predict(
-          s.position + s.velocity * (0.5 * interval_));
+      const Vec3 w = segment_wind(k, s.position + s.velocity * (0.5 * interval_));
       if constexpr (AirRelativeDynamics<D>)
         if (map_ && map_->fly(s, w)) return dynamics_.energy(s, w);
       const auto held = [&w](const Vec3&, double) { return w; };
@@ -312,9 +338,13 @@ class Mcts {
       child.move = static_cast<std::int8_t>(moves.move[static_cast<std::size_t>(c)]);
       child.depth = depth;
       nodes_.push_back(child);
+      hot_.push_back(Hot{});
+      meta_.push_back(Meta{0, depth});
     }
     nodes_[index].first_child = first;
     nodes_[index].child_count = static_cast<std::int8_t>(moves.count);
+    hot_[static_cast<std::size_t>(index)].first_child = first;
+    meta_[static_cast<std::size_t>(index)].child_count = static_cast<std::int8_t>(moves.count);
   }
 
   // Makes the previously chosen child's subtree the tree (reuse_subtree).
@@ -341,25 +371,31 @@ class Mcts {
     scratch_[0].depth = 0;
     std::swap(nodes_, scratch_);
     chosen_ = -1;
+    hot_.resize(nodes_.size());
+    meta_.resize(nodes_.size());
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      hot_[i] = Hot{nodes_[i].value, nodes_[i].visits, nodes_[i].first_child};
+      meta_[i] = Meta{nodes_[i].child_count, nodes_[i].depth};
+    }
   }
 
   // UCT child of node `index` (all children visited at least once).
   [[nodiscard]] int select(int index) const noexcept {
-    const Node& n = nodes_[index];
+    const Hot* ch = hot_.data() + hot_[static_cast<std::size_t>(index)].first_child;
+    const int count = meta_[static_cast<std::size_t>(index)].child_count;
     int total = 0;
-    for (int c = 0; c < n.child_count; ++c) total += nodes_[n.first_child + c].visits;
+    for (int c = 0; c < count; ++c) total += ch[c].visits;
     const double bonus = 2.0 * params_.exploration * sqrt_2log(total);
-    int best = n.first_child;
+    int best = 0;
     double best_u = -std::numeric_limits<double>::infinity();
-    for (int c = 0; c < n.child_count; ++c) {
-      const Node& ch = nodes_[n.first_child + c];
-      const double u = ch.value + bonus * inv_sqrt(ch.visits);
+    for (int c = 0; c < count; ++c) {
+      const double u = ch[c].value + bonus * inv_sqrt(ch[c].visits);
       if (u > best_u) {
         best_u = u;
-        best = n.first_child + c;
+        best = c;
       }
     }
-    return best;
+    return hot_[static_cast<std::size_t>(index)].first_child + best;
   }
 
   // sqrt(2 ln n) and 1 / sqrt(n), tabulated for n <= playouts (the counts
@@ -381,18 +417,22 @@ class Mcts {
     path_.push_back(0);
     const int d = params_.depth;
     // Selection and expansion.
-    while (nodes_[index].depth < d) {
-      if (nodes_[index].first_child < 0) expand(index);
-      const Node& n = nodes_[index];
+    const bool reuse = params_.reuse_subtree;
+    while (meta_[static_cast<std::size_t>(index)].depth < d) {
+      if (hot_[static_cast<std::size_t>(index)].first_child < 0) expand(index);
+      const int first = hot_[static_cast<std::size_t>(index)].first_child;
+      const int count = meta_[static_cast<std::size_t>(index)].child_count;
       int next = -1;
-      for (int c = 0; c < n.child_count; ++c)
-        if (nodes_[n.first_child + c].visits == 0) {
-          next = n.first_child + c;
+      for (int c = 0; c < count; ++c)
+        if (hot_[static_cast<std::size_t>(first + c)].visits == 0) {
+          next = first + c;
           break;
         }
       const bool created = next >= 0;
       if (!created) next = select(index);
-      if (nodes_[next].stamp != stamp_) refresh(next);
+      // A node's cached state is from this decision unless it came with a
+      // reused subtree.
+      if (created || (reuse && nodes_[next].stamp != stamp_)) refresh(next);
       index = next;
       path_.push_back(index);
       if (created) break;
@@ -417,7 +457,7 @@ class Mcts {
     }
     const double score = end_energy - start_energy_;
     for (const int i : path_) {
-      Node& n = nodes_[i];
+      Hot& n = hot_[static_cast<std::size_t>(i)];
       ++n.visits;
       n.value += (score - n.value) / n.visits;
     }
@@ -429,10 +469,25 @@ class Mcts {
   std::uint64_t glider_;
   double interval_ = 0.5;
   std::vector<double> log_table_, inv_sqrt_table_;
+  // The search's hot statistics, parallel to nodes_ (small, so that the
+  // selection's reads of a node's children stay in cache).
+  struct Hot {
+    double value = 0.0;
+    int visits = 0;
+    int first_child = -1;
+  };
+  struct Meta {
+    std::int8_t child_count = 0;
+    std::uint8_t depth = 0;
+  };
   std::vector<Node> nodes_, scratch_;
+  std::vector<Hot> hot_;
+  std::vector<Meta> meta_;
   std::vector<int> path_;
   std::vector<double> times_;
   plan_t<P> plan_;
+  WindGrid<plan_t<P>> grid_;
+  double grid_spacing_ = 0.0;  // non-dimensional; 0: no grid
   typename detail::segment_map_slot<D>::type map_{};
   const P* predictor_ = nullptr;
   double t0_ = 0.0;
