@@ -6,6 +6,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -189,6 +190,11 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
        },
        "kinds"},
       {"unknown preset", [](StudyConfig& c) { c.preset = "nonsense"; }, "preset"},
+      {"sailplane-cd0 0", [](StudyConfig& c) { c.sailplane.zero_lift_drag = 0.0; },
+       "sailplane-cd0"},
+      {"sailplane-k negative", [](StudyConfig& c) { c.sailplane.induced_drag_factor = -0.01; },
+       "sailplane-k"},
+      {"wing-loading 0", [](StudyConfig& c) { c.sailplane.wing_loading = 0.0; }, "wing-loading"},
       {"empty out", [](StudyConfig& c) { c.out = ""; }, "out"},
   };
   for (const Case& k : cases) {
@@ -634,4 +640,83 @@ TEST_CASE("study run_task: results do not depend on the thread count") {
   for (const Task& t : pick)
     CHECK(run_task(c, t).gliders == run_task(c, t).gliders);
 #endif
+}
+
+TEST_CASE("study dynamics: the key selects glider or sailplane; an unknown value is named") {
+  CHECK(parse_dynamics("glider") == DynamicsKind::glider);
+  CHECK(parse_dynamics(" sailplane ") == DynamicsKind::sailplane);
+  try {
+    (void)parse_dynamics("balloon");
+    FAIL("no exception");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "dynamics");
+    const std::string what = e.what();
+    CHECK(what.find("balloon") != std::string::npos);
+    CHECK(what.find("glider or sailplane") != std::string::npos);
+  }
+  StudyConfig c = tiny();
+  CHECK(c.dynamics == DynamicsKind::glider);  // the default
+  // A glider run's config.toml has no dynamics keys (as before the key).
+  CHECK(to_toml(c).find("dynamics") == std::string::npos);
+  c.dynamics = DynamicsKind::sailplane;
+  c.sailplane.wing_loading = 40.0;
+  CHECK(rejected_key(c) == "");
+  const std::string toml = to_toml(c);
+  CHECK(toml.find("dynamics = \"sailplane\"\n") != std::string::npos);
+  CHECK(toml.find("wing-loading = 40\n") != std::string::npos);
+  CHECK(toml.find("sailplane-k = 0.0165\n") != std::string::npos);
+  // The sailplane flies with the preset's timing.
+  const StudyConfig r = [] {
+    StudyConfig x = StudyConfig::reference();
+    x.dynamics = DynamicsKind::sailplane;
+    return x;
+  }();
+  CHECK(r.sailplane_params().decision_interval == 1.0);
+  CHECK(r.sailplane_params().scales.gravity() == doctest::Approx(9.80665));
+  CHECK(r.sailplane_params().wing_loading == 35.0);
+  // The sailplane's own checks run for a sailplane study.
+  c.sailplane.lift_coefficient_max = 1.45;
+  CHECK(rejected_key(c) == "SailplaneParams.lift_coefficient_max");
+}
+
+TEST_CASE("study run_task flies the configured dynamics") {
+  // The same task flown by gliders and by sailplanes: the sailplane's
+  // records hold its c_L levels and it flies 2-3 times faster (start at
+  // 26.7 m/s against 10 m/s), so it covers more ground in 6 s.
+  StudyConfig c = tiny();
+  c.kinds = {GliderKind::random, GliderKind::partial};
+  c.validate();
+  const Task task = tasks(c).front();
+  const TaskResult g = run_task(c, task);
+  c.dynamics = DynamicsKind::sailplane;
+  c.validate();
+  const TaskResult s = run_task(c, task);
+  REQUIRE(g.tracks.size() == s.tracks.size());
+  for (std::size_t i = 0; i < g.tracks.size(); ++i) {
+    const auto& a = g.tracks[i];
+    const auto& b = s.tracks[i];
+    REQUIRE(a.size() == b.size());
+    CHECK(a.front().x == b.front().x);  // the same starting points
+    CHECK(a.back().lift == 1.0);
+    const auto dist = [](const std::vector<FlightRow>& t) {
+      double d = 0.0;
+      for (std::size_t r = 1; r < t.size(); ++r)
+        d += std::hypot(t[r].x - t[r - 1].x, t[r].y - t[r - 1].y);
+      return d;
+    };
+    CHECK(dist(b) > 2.0 * dist(a));
+    bool on_level = true;
+    for (const FlightRow& r : b)
+      on_level = on_level && std::abs(r.lift * 10.0 - std::round(r.lift * 10.0)) < 1e-9 &&
+                 r.lift >= 0.3 - 1e-12 && r.lift <= 1.4 + 1e-12;
+    CHECK(on_level);
+  }
+  // The partial-information task runs with the sailplane too.
+  const auto all = tasks(c);
+  const auto partial_it = std::find_if(all.begin(), all.end(), [](const Task& t) {
+    return t.configuration.kind == GliderKind::partial;
+  });
+  REQUIRE(partial_it != all.end());
+  const Task partial = *partial_it;
+  CHECK(run_task(c, partial).gliders.size() == static_cast<std::size_t>(c.gliders));
 }

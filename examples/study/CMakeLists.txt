@@ -30,6 +30,15 @@ add_test(NAME study.resume
     "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/resume" -P "${_study_script}")
 set_tests_properties(study.resume PROPERTIES LABELS study TIMEOUT 300)
 
+# (a') The same with sailplanes (--dynamics sailplane): the dynamics keys are
+# recorded in config.toml and a stopped sailplane sweep resumes identically.
+string(REPLACE ";" "|" _study_sail_arg "${_study_tiny};--dynamics;sailplane")
+add_test(NAME study.resume_sailplane
+  COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_sail_arg}" "-DWORK_DIR=${_study_work}/resume_sailplane"
+    -DEXPECT_CONFIG=dynamics=sailplane -P "${_study_script}")
+set_tests_properties(study.resume_sailplane PROPERTIES LABELS study TIMEOUT 300)
+
 # (b) With MPI: 2 ranks give the 1-process files byte for byte (also after a
 # --stop-after / --resume cycle under MPI).
 find_package(MPI QUIET COMPONENTS CXX)
@@ -59,7 +68,11 @@ set(_study_bad_cases
   "duration_zero|duration|--duration|0"
   "tau_c_word|tau-c|--tau-c|16,soon"
   "kinds_unknown|kinds|--kinds|random,greedy"
-  "fit_window_outside|t1|--t1|20")
+  "fit_window_outside|t1|--t1|20"
+  "dynamics_unknown|dynamics|--dynamics|balloon"
+  "dynamics_unknown_in_config|dynamics|CONFIG=dynamics = balloon"
+  "sailplane_k_negative|sailplane-k|--dynamics|sailplane|--sailplane-k|-0.01"
+  "wing_loading_zero|wing-loading|--dynamics|sailplane|--wing-loading|0")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)

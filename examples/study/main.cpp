@@ -202,6 +202,8 @@ int main(int argc, char** argv) {
   app.allow_config_extras(false);
 
   std::string preset = "paper";
+  std::string dynamics;
+  double sailplane_cd0 = 0, sailplane_k = 0, wing_loading = 0;
   std::vector<std::string> tau_list, memory_list, kind_list;
   int fields = 0, gliders = 0, n = 0, playouts = 0, depth = 0, threads = 0;
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0;
@@ -213,6 +215,18 @@ int main(int argc, char** argv) {
                  "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
                  "decisions, depth 12, 1000 playouts, random bank and steady-glide start, "
                  "l_c = 10 m, g = 9.80665 m/s^2); both sigma = 1 m/s");
+  auto* o_dynamics = app.add_option(
+      "--dynamics", dynamics,
+      "the aircraft model: glider (default; the paper's, c_L = 1, c_D = 1/15, ~10 m/s) or "
+      "sailplane (parabolic polar, bank and c_L control, ~20-30 m/s; docs/dynamics.md)");
+  auto* o_cd0 = app.add_option("--sailplane-cd0", sailplane_cd0,
+                               "sailplane zero-lift drag coefficient c_D0 (default 1/(6400 k) = "
+                               "0.00947: best glide 40)");
+  auto* o_k = app.add_option("--sailplane-k", sailplane_k,
+                             "sailplane induced-drag factor k of c_D = c_D0 + k c_L^2 (default "
+                             "0.0165)");
+  auto* o_wing = app.add_option("--wing-loading", wing_loading,
+                                "sailplane wing loading m/S [kg/m^2] (default 35)");
   auto* o_tau = app.add_option("--tau-c", tau_list,
                                "correlation times tau_c [s], comma-separated; inf or frozen: a "
                                "frozen field (default 16,32,64,128,inf)")
@@ -286,6 +300,14 @@ int main(int argc, char** argv) {
   StudyConfig config;
   try {
     config = StudyConfig::from_preset(preset);
+    if (o_dynamics->count())
+      config.dynamics = parse_dynamics(dynamics);
+    if (o_cd0->count())
+      config.sailplane.zero_lift_drag = sailplane_cd0;
+    if (o_k->count())
+      config.sailplane.induced_drag_factor = sailplane_k;
+    if (o_wing->count())
+      config.sailplane.wing_loading = wing_loading;
     if (o_tau->count())
       config.tau_c = parse_number_list(tau_list, "tau-c", true);
     if (o_memory->count())

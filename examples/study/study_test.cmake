@@ -1,7 +1,7 @@
 # Program-level tests of the study driver (cmake -P), registered in
 # examples/study/CMakeLists.txt.
 #
-#   -DMODE=resume  STUDY, ARGS, WORK_DIR
+#   -DMODE=resume  STUDY, ARGS, WORK_DIR [, EXPECT_CONFIG=key=value]
 #       the sweep ARGS once (out A) and again with --stop-after 2 (exit 3),
 #       refused without --resume (exit 2), then --resume (out B): the same
 #       summary.csv, gliders.csv, tables.md and per-task files byte for byte,
@@ -127,6 +127,17 @@ if(MODE STREQUAL "resume")
   finished_tasks("${A}" _all)
   list(LENGTH _all _total)
   expect_each_once("${A}" ${_total})
+  if(DEFINED EXPECT_CONFIG)
+    # A key the run must record in config.toml (string values are quoted there).
+    string(REPLACE "=" ";" _kv "${EXPECT_CONFIG}")
+    list(GET _kv 0 _key)
+    list(GET _kv 1 _value)
+    file(STRINGS "${A}/config.toml" _line REGEX "^${_key} = \"?${_value}\"?$")
+    if(NOT _line)
+      file(READ "${A}/config.toml" _cfg)
+      message(FATAL_ERROR "config.toml does not record ${_key} = ${_value}:\n${_cfg}")
+    endif()
+  endif()
 
   run(stop "${STUDY}" ${ARGS} --out "${B}" --stop-after 2)
   expect_rc(stop 3)

@@ -10,6 +10,7 @@
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/sailplane.hpp"
 #include "soaring/kernel/kernel.hpp"
 #include "soaring/plan/mcts.hpp"
 #include "soaring/plan/random_policy.hpp"
@@ -41,6 +42,8 @@ static_assert(Predictor<NoInformation>, "NoInformation must model Predictor");
 static_assert(Predictor<KnownWind<Thermal>>, "KnownWind must model Predictor");
 static_assert(WindFieldWithJets<Thermal>, "Thermal must model WindFieldWithJets");
 static_assert(Dynamics<Glider>, "Glider must model Dynamics");
+static_assert(Dynamics<Sailplane>, "Sailplane must model Dynamics");
+static_assert(Pilot<RandomPilot<Sailplane>>, "RandomPilot<Sailplane> must model Pilot");
 static_assert(Pilot<RandomPilot<Glider>>, "RandomPilot must model Pilot");
 static_assert(Pilot<MctsPilot<NoInformation>>, "MctsPilot must model Pilot");
 static_assert(Pilot<SharedMctsPilot<NoInformation>>, "SharedMctsPilot must model Pilot");

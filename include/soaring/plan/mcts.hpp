@@ -2,12 +2,13 @@
 // Monte Carlo tree search over the dynamics' moves (docs/planning.md).
 //
 // The tree's edges are the moves the dynamics allows from a node's state
-// (Dynamics::moves; for the Glider the bank moves -1, 0, +1 steps, at the
-// limit only the ones that stay inside), each node one planned segment of one
-// decision interval. A playout descends from the root by UCT,
+// (Dynamics::moves; for the Glider the bank moves -1, 0, +1 steps, for the
+// Sailplane up to nine bank and c_L moves, at the limits only the ones that
+// stay inside), each node one planned segment of one decision interval. A
+// playout descends from the root by UCT,
 //   U(A, a) = V(A + a) + 2 C sqrt(2 ln(sum_b N(A, b)) / N(A, a)),
-// creates one new node (children are tried in the order -1, 0, +1 before UCT
-// chooses among them), completes the path to depth d with uniformly random
+// creates one new node (children are tried in the order of Dynamics::moves,
+// -1, 0, +1 for the Glider, before UCT chooses among them), completes the path to depth d with uniformly random
 // allowed moves, and is scored by the predicted energy gain
 // eps(end) - eps(start) (Dynamics::energy). The score is backed up as a
 // running mean into every node on the path. The move taken is the root child

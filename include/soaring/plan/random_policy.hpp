@@ -9,7 +9,8 @@
 // still air it sinks 0.80 m/s, tests/test_random_glider.cpp). Drawing
 // uniformly among the allowed moves only would weight the two limit levels
 // by 2/3 (detailed balance: 1/3 out of the neighbour against 1/2 back) and
-// sink 0.78 m/s. Its choice for decision k of glider g depends only on
+// sink 0.78 m/s. For the Sailplane each of its two controls performs such a
+// walk, uniform over its levels (tests/test_sailplane.cpp). Its choice for decision k of glider g depends only on
 // (seed, g, k): the same on any thread count.
 
 #include <algorithm>

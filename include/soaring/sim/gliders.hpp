@@ -1,21 +1,27 @@
 #pragma once
-// The study's three gliders as ready-made types (docs/flight.md):
+// The study's three gliders as ready-made types (docs/flight.md), for any
+// Dynamics model D (the study flies Glider or Sailplane):
 //
-//   random               RandomPilot: uniformly random bank moves;
-//   full information     FullPilot = SharedMctsPilot<FullInformation<FourierWind>>:
+//   random               RandomPilot<D>: uniformly random moves;
+//   full information     FullPilotOf<D> = SharedMctsPilot<FullInformation<FourierWind>, D>:
 //                        MCTS on the exact conditional mean of the current
 //                        field (per-mode decay), one predictor per field shared
 //                        by its gliders and refreshed at every decision;
-//   partial information  PartialPilot = MctsPilot<GaussianProcess<Tabulated<KolmogorovKernel>>>:
+//   partial information  PartialPilotOf<D> = MctsPilot<GaussianProcess<Tabulated<KolmogorovKernel>>, D>:
 //                        MCTS on a Gaussian process over the glider's own last
 //                        M samples, with the paper's Kolmogorov kernel.
 //
-// StudyFlight flies any mix of them in one FourierWind. The kernel table
-// covers the lags and distances a planner asks for (partial_kernel_table).
+// StudyFlightOf<D> flies any mix of them in one FourierWind; FullPilot,
+// PartialPilot and StudyFlight are the Glider's. The kernel table covers the
+// lags and distances a planner asks for (partial_kernel_table), with the
+// planning horizon of the model's own decision interval.
 
 #include <algorithm>
 #include <cmath>
 
+#include "soaring/dynamics/bank.hpp"
+#include "soaring/dynamics/concepts.hpp"
+#include "soaring/dynamics/glider.hpp"
 #include "soaring/kernel/kolmogorov.hpp"
 #include "soaring/kernel/tabulated.hpp"
 #include "soaring/plan/mcts.hpp"
@@ -30,9 +36,15 @@ namespace soaring {
 using PartialKernel = Tabulated<KolmogorovKernel>;
 using PartialPredictor = GaussianProcess<PartialKernel>;
 using FullPredictor = FullInformation<FourierWind, ModeDecay>;
-using PartialPilot = MctsPilot<PartialPredictor, Glider>;
-using FullPilot = SharedMctsPilot<FullPredictor, Glider>;
-using StudyFlight = Flight<FourierWind, Glider, RandomPilot<Glider>, FullPilot, PartialPilot>;
+template <Dynamics D>
+using PartialPilotOf = MctsPilot<PartialPredictor, D>;
+template <Dynamics D>
+using FullPilotOf = SharedMctsPilot<FullPredictor, D>;
+template <Dynamics D>
+using StudyFlightOf = Flight<FourierWind, D, RandomPilot<D>, FullPilotOf<D>, PartialPilotOf<D>>;
+using PartialPilot = PartialPilotOf<Glider>;
+using FullPilot = FullPilotOf<Glider>;
+using StudyFlight = StudyFlightOf<Glider>;
 
 // The paper's kernel, tabulated over the distances and lags a planner meets:
 // r up to the half box diagonal (beyond it the kernel is ~0; lookups there
@@ -47,6 +59,15 @@ inline PartialKernel partial_kernel_table(const WindParams& wind, const BankCont
                                      (planner.depth + 1) * glider.decision_interval);
   return PartialKernel(KolmogorovKernel(wind), r_max, t_max);
 }
+// The same for a model's own decision interval.
+template <Dynamics D>
+PartialKernel partial_kernel_table(const WindParams& wind, const D& dynamics,
+                                   const MctsParams& planner, int memory,
+                                   double sample_interval = 0.5) {
+  BankControlParams timing;
+  timing.decision_interval = dynamics.decision_interval();
+  return partial_kernel_table(wind, timing, planner, memory, sample_interval);
+}
 
 // A full-information predictor whose horizon covers the planner's.
 inline FullInformationParams full_information_params(const BankControlParams& glider,
@@ -54,6 +75,12 @@ inline FullInformationParams full_information_params(const BankControlParams& gl
   FullInformationParams p;
   p.horizon = std::max(p.horizon, (planner.depth + 1) * glider.decision_interval);
   return p;
+}
+template <Dynamics D>
+FullInformationParams full_information_params(const D& dynamics, const MctsParams& planner) {
+  BankControlParams timing;
+  timing.decision_interval = dynamics.decision_interval();
+  return full_information_params(timing, planner);
 }
 
 }  // namespace soaring

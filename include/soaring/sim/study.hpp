@@ -52,7 +52,9 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/core/random.hpp"
 #include "soaring/core/scales.hpp"
+#include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
+#include "soaring/dynamics/sailplane.hpp"
 #include "soaring/plan/mcts.hpp"
 #include "soaring/predict/gaussian_process.hpp"
 #include "soaring/sim/csv.hpp"
@@ -65,6 +67,13 @@
 namespace soaring {
 
 enum class GliderKind { random, full, partial };
+
+// The aircraft model every glider of a study flies (key "dynamics").
+enum class DynamicsKind { glider, sailplane };
+
+[[nodiscard]] inline std::string_view dynamics_name(DynamicsKind d) noexcept {
+  return d == DynamicsKind::sailplane ? "sailplane" : "glider";
+}
 
 [[nodiscard]] inline std::string_view kind_name(GliderKind k) noexcept {
   switch (k) {
@@ -174,6 +183,16 @@ inline void write_file_atomically(const std::filesystem::path& path, const std::
 }  // namespace detail::study
 
 // Parses one glider kind ("random", "full", "partial"); throws naming "kinds".
+// Parses the dynamics ("glider", "sailplane"); throws naming "dynamics".
+inline DynamicsKind parse_dynamics(std::string_view s) {
+  const std::string t = detail::study::trim(s);
+  if (t == "glider")
+    return DynamicsKind::glider;
+  if (t == "sailplane")
+    return DynamicsKind::sailplane;
+  detail::throw_invalid("dynamics", t.empty() ? std::string("\"\"") : t, "glider or sailplane");
+}
+
 inline GliderKind parse_kind(std::string_view s) {
   const std::string t = detail::study::trim(s);
   if (t == "random")
@@ -241,8 +260,13 @@ struct StudyConfig {
   std::uint64_t seed = 1;
   int threads = 0;  // OpenMP threads, 0: OpenMP's default (results do not depend on it)
   std::filesystem::path out = "study_out";
+  DynamicsKind dynamics = DynamicsKind::glider;  // key dynamics
+  // The sailplane's polar and wing loading (keys sailplane-cd0, sailplane-k,
+  // wing-loading); its bank control and timing are the preset's, those of
+  // `glider` (sailplane_params()).
+  SailplaneParams sailplane{};
   // From the preset (no keys of their own).
-  GliderParams glider{};  // decision interval, dt, coefficients, scales
+  GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
   MctsParams planner{};   // keys depth and playouts
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
@@ -269,6 +293,13 @@ struct StudyConfig {
     if (name == "reference")
       return reference();
     detail::throw_invalid("preset", std::string(name), "paper or reference");
+  }
+
+  // The sailplane flown: `sailplane` with the preset's bank control and timing.
+  [[nodiscard]] SailplaneParams sailplane_params() const {
+    SailplaneParams p = sailplane;
+    static_cast<BankControlParams&>(p) = static_cast<const BankControlParams&>(glider);
+    return p;
   }
 
   // Partial-information memory M (samples) for t_m seconds.
@@ -360,7 +391,18 @@ struct StudyConfig {
             "seconds in (t0 = " + detail::study::shortest(t0) +
                 ", duration = " + detail::study::shortest(duration) +
                 "], a multiple of record-interval = " + detail::study::shortest(ri));
+    require(dynamics == DynamicsKind::glider || dynamics == DynamicsKind::sailplane, "dynamics",
+            static_cast<int>(dynamics), "glider or sailplane");
+    require(std::isfinite(sailplane.zero_lift_drag) && sailplane.zero_lift_drag > 0.0,
+            "sailplane-cd0", sailplane.zero_lift_drag, "a finite number > 0 (c_D0)");
+    require(std::isfinite(sailplane.induced_drag_factor) && sailplane.induced_drag_factor >= 0.0,
+            "sailplane-k", sailplane.induced_drag_factor,
+            "a finite number >= 0 (k of c_D = c_D0 + k c_L^2)");
+    require(std::isfinite(sailplane.wing_loading) && sailplane.wing_loading > 0.0,
+            "wing-loading", sailplane.wing_loading, "a finite number > 0 [kg/m^2]");
     glider.validate();
+    if (dynamics == DynamicsKind::sailplane)
+      sailplane_params().validate();
     planner.validate();
     flight.validate(glider.dt);
     wind(tau_c.front(), 0).validate();
@@ -478,41 +520,44 @@ struct TaskResult {
   return g;
 }
 
-// Flies one task: one field (seed field_seed(config.seed, task.field)) with
-// the task's G gliders of one kind. Full-information gliders share one
-// FullPredictor refreshed at every decision.
-[[nodiscard]] inline TaskResult run_task(const StudyConfig& config, const Task& task) {
+namespace detail::study {
+
+// run_task with the dynamics model D (every glider of the task flies it).
+template <Dynamics D>
+[[nodiscard]] TaskResult run_task_with(const StudyConfig& config, const Task& task,
+                                       const D& dynamics) {
   const auto started = std::chrono::steady_clock::now();
   const StudyConfiguration& conf = task.configuration;
   const std::uint64_t fs = field_seed(config.seed, static_cast<std::uint64_t>(task.field));
   const WindParams wp = config.wind(conf.tau_c, fs);
   FourierWind wind(wp);
-  const Glider glider(config.glider);
-  StudyFlight flight(wind, glider, config.flight);
+  StudyFlightOf<D> flight(wind, dynamics, config.flight);
   std::optional<FullPredictor> full;
   std::optional<PartialKernel> table;
   GpParams gp;
   if (conf.kind == GliderKind::full) {
-    full.emplace(wind, full_information_params(glider.params(), config.planner));
+    full.emplace(wind, full_information_params(dynamics, config.planner));
     flight.on_decision([&full](const FourierWind& f) { full->update(f); });
   } else if (conf.kind == GliderKind::partial) {
     gp.memory = conf.memory;
-    table.emplace(partial_kernel_table(wp, glider.params(), config.planner, conf.memory,
+    table.emplace(partial_kernel_table(wp, dynamics, config.planner, conf.memory,
                                        config.flight.sample_interval));
   }
   for (int g = 0; g < config.gliders; ++g) {
     const auto gi = static_cast<std::uint64_t>(g);
-    const GliderState start = initial_state(glider, wind.box_length(), fs, gi, config.initial);
+    const typename D::State start =
+        initial_state(dynamics, wind.box_length(), fs, gi, config.initial);
     switch (conf.kind) {
       case GliderKind::random:
-        flight.add(RandomPilot(glider, fs, gi), start);
+        flight.add(RandomPilot<D>(dynamics, fs, gi), start);
         break;
       case GliderKind::full:
-        flight.add(FullPilot(*full, glider, config.planner, fs, gi), start);
+        flight.add(FullPilotOf<D>(*full, dynamics, config.planner, fs, gi), start);
         break;
       case GliderKind::partial:
-        flight.add(PartialPilot(PartialPredictor(*table, gp), glider, config.planner, fs, gi),
-                   start);
+        flight.add(
+            PartialPilotOf<D>(PartialPredictor(*table, gp), dynamics, config.planner, fs, gi),
+            start);
         break;
     }
   }
@@ -527,6 +572,18 @@ struct TaskResult {
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
+}
+
+}  // namespace detail::study
+
+// Flies one task: one field (seed field_seed(config.seed, task.field)) with
+// the task's G gliders of one kind, all of the configured dynamics (Glider
+// or Sailplane). Full-information gliders share one FullPredictor refreshed
+// at every decision.
+[[nodiscard]] inline TaskResult run_task(const StudyConfig& config, const Task& task) {
+  if (config.dynamics == DynamicsKind::sailplane)
+    return detail::study::run_task_with(config, task, Sailplane(config.sailplane_params()));
+  return detail::study::run_task_with(config, task, Glider(config.glider));
 }
 
 // ---------------------------------------------------------------------------
@@ -644,6 +701,15 @@ inline void append_run_log(const StudyConfig& c, const Task& t, int rank, double
   std::vector<std::string> kinds;
   for (GliderKind k : c.kinds)
     kinds.push_back("\"" + std::string(kind_name(k)) + "\"");
+  // The dynamics keys only for the sailplane: a glider run's file is the
+  // same as before the key existed, so earlier runs still --resume.
+  std::string sailplane_keys;
+  if (c.dynamics == DynamicsKind::sailplane)
+    sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
+                     detail::study::shortest(c.sailplane.zero_lift_drag) + "\nsailplane-k = " +
+                     detail::study::shortest(c.sailplane.induced_drag_factor) +
+                     "\nwing-loading = " + detail::study::shortest(c.sailplane.wing_loading) +
+                     "\n";
   s << "# soaring study: the effective configuration of this run (SI units).\n"
     << "# Rerun or extend it with: study --config config.toml --out <dir>\n"
     << "preset = \"" << c.preset << "\"\n"
@@ -661,6 +727,7 @@ inline void append_run_log(const StudyConfig& c, const Task& t, int rank, double
     << "depth = " << c.planner.depth << "\n"
     << "seed = " << c.seed << "\n"
     << "record-interval = " << detail::study::shortest(c.flight.record_interval) << "\n"
+    << sailplane_keys
     << "# from the preset: decision interval "
     << detail::study::shortest(c.glider.decision_interval) << " s, dt "
     << detail::study::shortest(c.glider.dt) << " s, sample interval "
