@@ -220,8 +220,9 @@ int main(int argc, char** argv) {
       "the aircraft model: glider (default; the paper's, c_L = 1, c_D = 1/15, ~10 m/s) or "
       "sailplane (parabolic polar, bank and c_L control, ~20-30 m/s; docs/dynamics.md)");
   auto* o_cd0 = app.add_option("--sailplane-cd0", sailplane_cd0,
-                               "sailplane zero-lift drag coefficient c_D0 (default 1/(6400 k) = "
-                               "0.00947: best glide 40)");
+                               "sailplane zero-lift drag coefficient c_D0 (default 0.00947 = "
+                               "1/(6400 x 0.0165): best glide 40 with the default k; it does "
+                               "not follow --sailplane-k)");
   auto* o_k = app.add_option("--sailplane-k", sailplane_k,
                              "sailplane induced-drag factor k of c_D = c_D0 + k c_L^2 (default "
                              "0.0165)");
