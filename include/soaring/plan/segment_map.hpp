@@ -30,6 +30,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/rk4.hpp"
+#include "soaring/wind/interpolation.hpp"
 
 namespace soaring {
 
@@ -101,8 +102,8 @@ class SegmentMap {
     const int ix = static_cast<int>(gx), iz = static_cast<int>(gz);
     const double fx = gx - ix, fz = gz - iz;
     double wx[4], wz[4];
-    catmull_rom(fx, wx);
-    catmull_rom(fz, wz);
+    detail::catmull_rom(fx, wx);
+    detail::catmull_rom(fz, wz);
     // Nodes ix - 1 .. ix + 2 are stored at ix .. ix + 3 (one ghost below).
     const double* base = tables_[c]->data() + (static_cast<std::size_t>(ix) * nz_ + iz) * lanes;
     alignas(64) double out[lanes] = {};
@@ -133,14 +134,6 @@ class SegmentMap {
 
  private:
   static constexpr int lanes = 8;  // a, b, c, dx, dy, dz and two pad lanes
-
-  static void catmull_rom(double f, double (&w)[4]) noexcept {
-    const double f2 = f * f, f3 = f2 * f;
-    w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
-    w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
-    w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
-    w[3] = 0.5 * (f3 - f2);
-  }
 
   // The exact (substeps RK4) segment from every grid node, with the controls
   // of `like`.

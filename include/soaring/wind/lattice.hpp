@@ -45,25 +45,30 @@ inline std::mutex& fftw_planner_mutex() {
   return m;
 }
 
-// RAII owner of an FFTW plan.
-class FftwPlan {
+struct fftw_adopt_lock_t {};
+
+// RAII owner of an FFTW plan (double or single precision).
+template <class Plan, void (*Destroy)(Plan)>
+class BasicFftwPlan {
  public:
-  struct adopt_lock_tag {};
+  using adopt_lock_tag = fftw_adopt_lock_t;
   // Takes ownership of a plan created while holding fftw_planner_mutex().
-  FftwPlan(fftw_plan p, adopt_lock_tag) : plan_(p) {
+  BasicFftwPlan(Plan p, adopt_lock_tag) : plan_(p) {
     if (plan_ == nullptr) throw std::runtime_error("soaring: FFTW plan creation failed");
   }
-  FftwPlan(const FftwPlan&) = delete;
-  FftwPlan& operator=(const FftwPlan&) = delete;
-  ~FftwPlan() {
+  BasicFftwPlan(const BasicFftwPlan&) = delete;
+  BasicFftwPlan& operator=(const BasicFftwPlan&) = delete;
+  ~BasicFftwPlan() {
     const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(plan_);
+    Destroy(plan_);
   }
-  [[nodiscard]] fftw_plan get() const noexcept { return plan_; }
+  [[nodiscard]] Plan get() const noexcept { return plan_; }
 
  private:
-  fftw_plan plan_;
+  Plan plan_;
 };
+using FftwPlan = BasicFftwPlan<fftw_plan, fftw_destroy_plan>;
+using FftwfPlan = BasicFftwPlan<fftwf_plan, fftwf_destroy_plan>;
 
 // Three out-of-place c2r transforms of size m^3 (howmany = 3) on buffers
 // from fftw_malloc (SIMD-aligned), so one plan serves every such buffer pair.
@@ -86,24 +91,6 @@ inline std::shared_ptr<const FftwPlan> c2r_plan(int m) {
   cache.emplace(m, plan);
   return plan;
 }
-
-// RAII owner of a single-precision FFTW plan (same rules as FftwPlan).
-class FftwfPlan {
- public:
-  FftwfPlan(fftwf_plan p, FftwPlan::adopt_lock_tag) : plan_(p) {
-    if (plan_ == nullptr) throw std::runtime_error("soaring: FFTW (float) plan creation failed");
-  }
-  FftwfPlan(const FftwfPlan&) = delete;
-  FftwfPlan& operator=(const FftwfPlan&) = delete;
-  ~FftwfPlan() {
-    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftwf_destroy_plan(plan_);
-  }
-  [[nodiscard]] fftwf_plan get() const noexcept { return plan_; }
-
- private:
-  fftwf_plan plan_;
-};
 
 struct FftwfDeleter {
   void operator()(float* p) const noexcept { fftwf_free(p); }
