@@ -65,18 +65,22 @@ class Rk4Step {
     return offsets[static_cast<std::size_t>(stage_)] * h_;
   }
 
-  // du/dt (and the integrand q) at the current stage point; moves on.
-  void supply(const Vec3& du, const Vec3& q = {}) noexcept {
+  // du/dt at the current stage point; moves on.
+  void supply(const Vec3& du) noexcept {
     const double w = stage_ == 1 || stage_ == 2 ? 2.0 : 1.0;
     if (stage_ < 3) sum_a_ += du;
     sum_u_ += du * w;
-    sum_q_ += q * w;
     ++stage_;
     if (stage_ < 4) {
       const double f = offsets[static_cast<std::size_t>(stage_)] * h_;
       r_ = start_.position + u_ * f;
       u_ = start_.velocity + du * f;
     }
+  }
+  // The same with an integrand q at the stage point (integral()).
+  void supply(const Vec3& du, const Vec3& q) noexcept {
+    sum_q_ += q * (stage_ == 1 || stage_ == 2 ? 2.0 : 1.0);
+    supply(du);
   }
 
   // After the fourth stage: the state at the end of the step (controls as
