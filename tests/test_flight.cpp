@@ -123,7 +123,9 @@ TEST_CASE("along a flight in a Fourier field the energy components add up to the
 TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
 #if defined(_OPENMP)
   const int saved = omp_get_max_threads();
-  const auto fly = [](int threads) {
+  // Default planner, and the planner with its approximations (segment map,
+  // wind grid): each planner's tables and grids are its own.
+  const auto fly = [](int threads, bool fast) {
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
     const Glider glider;
@@ -133,6 +135,8 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
     gp.memory = 10;
     MctsParams mp;
     mp.playouts = 300;
+    mp.segment_map = fast;
+    mp.wind_grid.spacing = fast ? 10.0 : 0.0;
     Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>> flight(wind, glider);
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);
@@ -145,16 +149,19 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
       for (const FlightRow& r : flight.track(i)) all.push_back(r);
     return all;
   };
-  const auto one = fly(1);
-  const auto two = fly(2);
+  for (const bool fast : {false, true}) {
+    CAPTURE(fast);
+    const auto one = fly(1, fast);
+    const auto two = fly(2, fast);
+    REQUIRE(one.size() == two.size());
+    bool same = true;
+    for (std::size_t k = 0; k < one.size(); ++k)
+      same = same && one[k].x == two[k].x && one[k].y == two[k].y && one[k].z == two[k].z &&
+             one[k].bank == two[k].bank && one[k].energy == two[k].energy &&
+             one[k].gust == two[k].gust;
+    CHECK(same);
+  }
   omp_set_num_threads(saved);
-  REQUIRE(one.size() == two.size());
-  bool same = true;
-  for (std::size_t k = 0; k < one.size(); ++k)
-    same = same && one[k].x == two[k].x && one[k].y == two[k].y && one[k].z == two[k].z &&
-           one[k].bank == two[k].bank && one[k].energy == two[k].energy &&
-           one[k].gust == two[k].gust;
-  CHECK(same);
 #else
   MESSAGE("built without OpenMP: one thread only");
 #endif
