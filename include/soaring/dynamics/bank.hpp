@@ -4,14 +4,18 @@
 // +-limit, changed by one step at a decision and held in between; decisions
 // every decision_interval, RK4 steps of dt.
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "soaring/core/errors.hpp"
 #include "soaring/core/scales.hpp"
+#include "soaring/core/vec.hpp"
 #include "soaring/dynamics/concepts.hpp"
 
 namespace soaring {
@@ -80,6 +84,65 @@ inline int bank_level(const S& s, const BankControlParams& p) noexcept {
   return bank_level(s.bank, p.bank_step());
 }
 inline int max_bank_level(const BankControlParams& p) noexcept { return p.max_bank_level(); }
+
+// cos and sin of a bank angle, tabulated for the whole levels (a model's
+// control(s) asks at every planned segment).
+struct BankTrig {
+  double cos_bank = 1.0, sin_bank = 0.0;
+};
+class BankTrigTable {
+ public:
+  BankTrigTable() = default;
+  explicit BankTrigTable(const BankControlParams& p)
+      : step_(p.bank_step()), inv_step_(1.0 / p.bank_step()), max_(p.max_bank_level()) {
+    for (int l = -max_; l <= max_; ++l) {
+      const double b = l * step_;
+      table_.push_back({std::cos(b), std::sin(b)});
+    }
+  }
+  // floor(bank / step + 1/2) with the division done once.
+  [[nodiscard]] int level(double bank) const noexcept {
+    return static_cast<int>(std::floor(bank * inv_step_ + 0.5));
+  }
+  [[nodiscard]] int max_level() const noexcept { return max_; }
+  [[nodiscard]] BankTrig operator()(double bank) const noexcept {
+    const int l = level(bank);
+    if (std::abs(l) <= max_ && l * step_ == bank) return table_[static_cast<std::size_t>(l + max_)];
+    return {std::cos(bank), std::sin(bank)};
+  }
+
+ private:
+  double step_ = 1.0, inv_step_ = 1.0;
+  int max_ = 0;
+  std::vector<BankTrig> table_;
+};
+
+// du/dt = lift V^2 L_hat - drag V v - z_hat of a point mass at ground
+// velocity u in wind w (v = u - w, V = |v|), with L_hat the unit lift
+// direction rotated by the bank about v from the vertical plane through v
+// (docs/dynamics.md); `lift` and `drag` are the coefficients times the
+// model's wing-loading factor (1 for the Glider). Forced inline: the
+// planner's inner loop.
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
+inline Vec3 lift_drag_acceleration(const Vec3& u, const Vec3& w, const BankTrig& bank, double lift,
+                                   double drag) noexcept {
+  const Vec3 v = u - w;
+  const double vh2 = v.x * v.x + v.y * v.y;
+  const double speed2 = vh2 + v.z * v.z;
+  const double speed = std::sqrt(speed2);
+  // A purely vertical airspeed has no vertical plane through v; it never
+  // occurs in flight, and the tiny floor only keeps the formula finite.
+  const double vh = std::sqrt(std::max(vh2, 1e-300));
+  // lift V^2 L_hat with the factors of n_up (1 / (v_h V)) and n_side (1 / v_h)
+  // folded into one division.
+  const double a = lift * speed / vh;
+  const double up = a * bank.cos_bank;            // lift V^2 cos(mu) / (v_h V)
+  const double side = a * speed * bank.sin_bank;  // lift V^2 sin(mu) / v_h
+  const Vec3 l{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
+  return l - v * (drag * speed) - Vec3{0.0, 0.0, 1.0};
+}
 
 // Checks that `bank` is finite, within the limit and a whole number of steps.
 inline void require_bank(double bank, const BankControlParams& p, std::string_view name) {

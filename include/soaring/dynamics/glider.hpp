@@ -65,57 +65,26 @@ class Glider {
   // the vertical (plan/segment_map.hpp tabulates segments on that basis).
   static constexpr bool air_relative = true;
   // The held bank in the form the rates use.
-  struct Control {
-    double cos_bank = 1.0, sin_bank = 0.0;
-  };
+  using Control = BankTrig;
 
-  explicit Glider(const GliderParams& params = {}) : params_((params.validate(), params)) {
+  explicit Glider(const GliderParams& params = {})
+      : params_((params.validate(), params)), trig_(params_) {
     cl_ = params_.lift_coefficient;
     cd_ = params_.drag_coefficient;
-    inv_step_ = 1.0 / params_.bank_step();
     max_level_ = params_.max_bank_level();
-    const int max = max_level_;
-    for (int l = -max; l <= max; ++l) {
-      const double b = l * params_.bank_step();
-      trig_.push_back({std::cos(b), std::sin(b)});
-    }
   }
 
   [[nodiscard]] const GliderParams& params() const noexcept { return params_; }
 
   // cos and sin of the state's bank (tabulated for the whole levels).
-  [[nodiscard]] Control control(const GliderState& s) const noexcept {
-    const int max = max_level_;
-    const int l = level(s);
-    if (std::abs(l) <= max && l * params_.bank_step() == s.bank)
-      return trig_[static_cast<std::size_t>(l + max)];
-    return {std::cos(s.bank), std::sin(s.bank)};
-  }
+  [[nodiscard]] Control control(const GliderState& s) const noexcept { return trig_(s.bank); }
 
   // du/dt at ground velocity u in wind w with bank mu (vector form above).
   [[nodiscard]] Vec3 acceleration(const Vec3& u, const Vec3& w, double bank) const noexcept {
     return acceleration(u, w, Control{std::cos(bank), std::sin(bank)});
   }
-  // Forced inline: the planner's inner loop, four calls per segment.
-#if defined(__GNUC__)
-  [[gnu::always_inline]]
-#endif
-  [[nodiscard]] inline Vec3 acceleration(const Vec3& u, const Vec3& w,
-                                         const Control& c) const noexcept {
-    const Vec3 v = u - w;
-    const double vh2 = v.x * v.x + v.y * v.y;
-    const double speed2 = vh2 + v.z * v.z;
-    const double speed = std::sqrt(speed2);
-    // A purely vertical airspeed has no vertical plane through v; it never
-    // occurs in flight, and the tiny floor only keeps the formula finite.
-    const double vh = std::sqrt(std::max(vh2, 1e-300));
-    // c_L V^2 L_hat with the factors of n_up (1 / (v_h V)) and n_side (1 / v_h)
-    // folded into one division.
-    const double a = cl_ * speed / vh;
-    const double up = a * c.cos_bank;            // c_L V^2 cos(mu) / (v_h V)
-    const double side = a * speed * c.sin_bank;  // c_L V^2 sin(mu) / v_h
-    const Vec3 lift{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
-    return lift - v * (cd_ * speed) - Vec3{0.0, 0.0, 1.0};
+  [[nodiscard]] Vec3 acceleration(const Vec3& u, const Vec3& w, const Control& c) const noexcept {
+    return lift_drag_acceleration(u, w, c, cl_, cd_);
   }
 
   // The drag term of d eps/dt: -c_D V^3.
@@ -226,15 +195,12 @@ class Glider {
   [[nodiscard]] const Scales& scales() const noexcept { return params_.scales; }
 
  private:
-  // floor(bank / step + 1/2) with the division done once (planner hot path).
-  [[nodiscard]] int level(const GliderState& s) const noexcept {
-    return static_cast<int>(std::floor(s.bank * inv_step_ + 0.5));
-  }
+  [[nodiscard]] int level(const GliderState& s) const noexcept { return trig_.level(s.bank); }
 
   GliderParams params_;
-  double cl_ = 1.0, cd_ = 1.0 / 15.0, inv_step_ = 1.0;
+  BankTrigTable trig_;
+  double cl_ = 1.0, cd_ = 1.0 / 15.0;
   int max_level_ = 4;
-  std::vector<Control> trig_;  // cos and sin of the levels -max .. max
 };
 
 static_assert(Dynamics<Glider>, "Glider must model Dynamics");

@@ -119,7 +119,7 @@ class Sailplane {
   // The held controls in the form the rates use: cos and sin of the bank,
   // kappa c_L and kappa c_D.
   struct Control {
-    double cos_bank = 1.0, sin_bank = 0.0;
+    BankTrig bank;
     double lift = 0.0, drag = 0.0;
   };
 
@@ -127,13 +127,9 @@ class Sailplane {
   static constexpr int lift_move(int move) noexcept { return (move + 4) / 3 - 1; }
   static constexpr int move_code(int bank, int lift) noexcept { return bank + 3 * lift; }
 
-  explicit Sailplane(const SailplaneParams& params = {}) : params_((params.validate(), params)) {
+  explicit Sailplane(const SailplaneParams& params = {})
+      : params_((params.validate(), params)), bank_trig_(params_) {
     kappa_ = params_.wing_loading_factor();
-    const int max = params_.max_bank_level();
-    for (int l = -max; l <= max; ++l) {
-      const double b = l * params_.bank_step();
-      trig_.push_back({std::cos(b), std::sin(b)});
-    }
     // The start level: nearest best L/D, c_L* = sqrt(c_D0 / k) (the top
     // level when k = 0: the glide ratio c_L / c_D0 grows with c_L).
     const int top = params_.lift_levels() - 1;
@@ -160,39 +156,22 @@ class Sailplane {
   }
 
   [[nodiscard]] Control control(const SailplaneState& s) const noexcept {
-    const int max = params_.max_bank_level();
-    const int l = bank_level(s.bank, params_.bank_step());
     Control c;
-    if (std::abs(l) <= max && l * params_.bank_step() == s.bank) {
-      c = trig_[static_cast<std::size_t>(l + max)];
-    } else {
-      c.cos_bank = std::cos(s.bank);
-      c.sin_bank = std::sin(s.bank);
-    }
+    c.bank = bank_trig_(s.bank);
     c.lift = kappa_ * s.lift_coefficient;
     c.drag = kappa_ * drag_coefficient(s.lift_coefficient);
     return c;
   }
 
   // du/dt at ground velocity u in wind w with the held controls c (the
-  // vector form above; the operations in Glider's order, so that with
+  // vector form above; the same function as Glider's, so that with
   // kappa = 1, k = 0 and c_L = 1 both give the same numbers).
 #if defined(__GNUC__)
   [[gnu::always_inline]]
 #endif
   [[nodiscard]] inline Vec3 acceleration(const Vec3& u, const Vec3& w,
                                          const Control& c) const noexcept {
-    const Vec3 v = u - w;
-    const double vh2 = v.x * v.x + v.y * v.y;
-    const double speed2 = vh2 + v.z * v.z;
-    const double speed = std::sqrt(speed2);
-    // As Glider: a floor only keeps a (never flown) vertical airspeed finite.
-    const double vh = std::sqrt(std::max(vh2, 1e-300));
-    const double a = c.lift * speed / vh;
-    const double up = a * c.cos_bank;
-    const double side = a * speed * c.sin_bank;
-    const Vec3 lift{-v.x * v.z * up - v.y * side, -v.y * v.z * up + v.x * side, vh2 * up};
-    return lift - v * (c.drag * speed) - Vec3{0.0, 0.0, 1.0};
+    return lift_drag_acceleration(u, w, c.bank, c.lift, c.drag);
   }
 
   // The drag term of d eps/dt: -kappa c_D V^3.
@@ -221,8 +200,8 @@ class Sailplane {
 
   // The allowed moves b + 3 l in ascending code order (l outer, b inner).
   [[nodiscard]] Moves moves(const SailplaneState& s) const noexcept {
-    const int bl = bank_level(s.bank, params_.bank_step()), ll = lift_level(s);
-    const int bmax = params_.max_bank_level(), ltop = params_.lift_levels() - 1;
+    const int bl = bank_trig_.level(s.bank), ll = lift_level(s);
+    const int bmax = bank_trig_.max_level(), ltop = params_.lift_levels() - 1;
     Moves m;
     for (int l = -1; l <= 1; ++l) {
       if (ll + l < 0 || ll + l > ltop) continue;
@@ -240,7 +219,7 @@ class Sailplane {
     if (move < -4 || move > 4) return false;
     const int b = bank_move(move), l = lift_move(move);
     const int ll = lift_level(s) + l;
-    return std::abs(bank_level(s.bank, params_.bank_step()) + b) <= params_.max_bank_level() &&
+    return std::abs(bank_trig_.level(s.bank) + b) <= bank_trig_.max_level() &&
            ll >= 0 && ll <= params_.lift_levels() - 1;
   }
   // Each axis whose move would leave its range is held (so the random
@@ -249,7 +228,7 @@ class Sailplane {
   [[nodiscard]] int hold(const SailplaneState& s, int move) const noexcept {
     if (move < -4 || move > 4) return 0;
     int b = bank_move(move), l = lift_move(move);
-    if (std::abs(bank_level(s.bank, params_.bank_step()) + b) > params_.max_bank_level()) b = 0;
+    if (std::abs(bank_trig_.level(s.bank) + b) > bank_trig_.max_level()) b = 0;
     const int ll = lift_level(s) + l;
     if (ll < 0 || ll > params_.lift_levels() - 1) l = 0;
     return move_code(b, l);
@@ -258,7 +237,7 @@ class Sailplane {
     detail::require(allowed(s, move), "Sailplane move", move,
                     "b + 3 l with b, l in {-1, 0, +1}, staying inside the bank limit and the "
                     "lift coefficient range");
-    s.bank = (bank_level(s.bank, params_.bank_step()) + bank_move(move)) * params_.bank_step();
+    s.bank = (bank_trig_.level(s.bank) + bank_move(move)) * params_.bank_step();
     s.lift_coefficient = params_.lift_coefficient_of(lift_level(s) + lift_move(move));
   }
 
@@ -317,7 +296,7 @@ class Sailplane {
 
   // (bank level + max) + bank_levels * lift level.
   [[nodiscard]] int control_index(const SailplaneState& s) const noexcept {
-    return bank_level(s.bank, params_.bank_step()) + params_.max_bank_level() +
+    return bank_trig_.level(s.bank) + bank_trig_.max_level() +
            params_.bank_levels() * lift_level(s);
   }
   [[nodiscard]] int control_count() const noexcept {
@@ -325,8 +304,8 @@ class Sailplane {
   }
   // The lift level 0 .. lift_levels - 1 of the state's c_L.
   [[nodiscard]] int lift_level(const SailplaneState& s) const noexcept {
-    return static_cast<int>(std::lround((s.lift_coefficient - params_.lift_coefficient_min) /
-                                        params_.lift_coefficient_step));
+    return static_cast<int>(std::floor(
+        (s.lift_coefficient - params_.lift_coefficient_min) / params_.lift_coefficient_step + 0.5));
   }
   [[nodiscard]] double bank(const SailplaneState& s) const noexcept { return s.bank; }
   [[nodiscard]] double lift_coefficient(const SailplaneState& s) const noexcept {
@@ -340,7 +319,7 @@ class Sailplane {
   SailplaneParams params_;
   double kappa_ = 1.0;
   int start_level_ = 0;
-  std::vector<Control> trig_;  // cos and sin of the bank levels -max .. max
+  BankTrigTable bank_trig_;
 };
 
 static_assert(Dynamics<Sailplane>, "Sailplane must model Dynamics");
