@@ -70,26 +70,36 @@ class BasicFftwPlan {
 using FftwPlan = BasicFftwPlan<fftw_plan, fftw_destroy_plan>;
 using FftwfPlan = BasicFftwPlan<fftwf_plan, fftwf_destroy_plan>;
 
+// One process-wide cache per plan kind (per call site), read and filled
+// under the planner lock: make() runs once per key.
+template <class T, class Key, class Make>
+std::shared_ptr<const T> cached_plan(const Key& key, Make make) {
+  std::mutex& mutex = fftw_planner_mutex();  // constructed before (destroyed after) the cache
+  static std::map<Key, std::shared_ptr<const T>> cache;
+  const std::unique_lock<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  std::shared_ptr<const T> made = make();
+  cache.emplace(key, made);
+  return made;
+}
+
 // Three out-of-place c2r transforms of size m^3 (howmany = 3) on buffers
 // from fftw_malloc (SIMD-aligned), so one plan serves every such buffer pair.
 inline std::shared_ptr<const FftwPlan> c2r_plan(int m) {
-  std::mutex& mutex = fftw_planner_mutex();  // constructed before (destroyed after) the cache
-  static std::map<int, std::shared_ptr<const FftwPlan>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find(m);
-  if (it != cache.end()) return it->second;
-  const int dims[3] = {m, m, m};
-  const int complex_dist = m * m * (m / 2 + 1);
-  const int real_dist = m * m * m;
-  // Planning buffers of the full size; FFTW_ESTIMATE does not touch them.
-  auto in = fftw_doubles(2 * 3 * static_cast<std::size_t>(complex_dist));
-  auto out = fftw_doubles(3 * static_cast<std::size_t>(real_dist));
-  fftw_plan p = fftw_plan_many_dft_c2r(3, dims, 3, reinterpret_cast<fftw_complex*>(in.get()),
-                                       nullptr, 1, complex_dist, out.get(), nullptr, 1,
-                                       real_dist, FFTW_ESTIMATE);
-  auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
-  cache.emplace(m, plan);
-  return plan;
+  return cached_plan<FftwPlan>(m, [&]() -> std::shared_ptr<const FftwPlan> {
+    const int dims[3] = {m, m, m};
+    const int complex_dist = m * m * (m / 2 + 1);
+    const int real_dist = m * m * m;
+    // Planning buffers of the full size; FFTW_ESTIMATE does not touch them.
+    auto in = fftw_doubles(2 * 3 * static_cast<std::size_t>(complex_dist));
+    auto out = fftw_doubles(3 * static_cast<std::size_t>(real_dist));
+    fftw_plan p = fftw_plan_many_dft_c2r(3, dims, 3, reinterpret_cast<fftw_complex*>(in.get()),
+                                         nullptr, 1, complex_dist, out.get(), nullptr, 1,
+                                         real_dist, FFTW_ESTIMATE);
+    auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
+    return plan;
+  });
 }
 
 struct FftwfDeleter {
@@ -131,44 +141,40 @@ struct PrunedC2rPlans {
 };
 
 inline std::shared_ptr<const PrunedC2rPlans> pruned_c2r_plans(int m, int n) {
-  std::mutex& mutex = fftw_planner_mutex();
-  static std::map<std::pair<int, int>, std::shared_ptr<const PrunedC2rPlans>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find({m, n});
-  if (it != cache.end()) return it->second;
-  const int zs = n / 2, half = m / 2 + 1;
-  const std::size_t lines = static_cast<std::size_t>(n) * zs, xs = x_pass_stride(lines);
-  auto xin = fftw_doubles(2 * m * xs), xout = fftw_doubles(2 * m * xs);
-  auto yin = fftw_doubles(2 * static_cast<std::size_t>(m) * zs);
-  auto work = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
-  auto real = fftw_doubles(static_cast<std::size_t>(m) * m);
-  const auto cplx = [](const FftwDoubleBuffer& b) { return reinterpret_cast<fftw_complex*>(b.get()); };
-  auto plans = std::make_shared<PrunedC2rPlans>();
-  {
-    const int l = static_cast<int>(lines), st = static_cast<int>(xs);
-    const fftw_iodim dim{m, st, st};
-    const fftw_iodim loop{l, 1, 1};
-    plans->x = std::make_shared<const FftwPlan>(
-        fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD, FFTW_ESTIMATE),
-        FftwPlan::adopt_lock_tag{});
-  }
-  {
-    const fftw_iodim dim{m, zs, half};
-    const fftw_iodim loop{zs, 1, 1};
-    plans->y = std::make_shared<const FftwPlan>(
-        fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, FFTW_ESTIMATE),
-        FftwPlan::adopt_lock_tag{});
-  }
-  {
-    const fftw_iodim dim{m, 1, 1};
-    const fftw_iodim loop{m, half, m};
-    plans->z = std::make_shared<const FftwPlan>(
-        fftw_plan_guru_dft_c2r(1, &dim, 1, &loop, cplx(work), real.get(),
-                               FFTW_ESTIMATE | FFTW_PRESERVE_INPUT),
-        FftwPlan::adopt_lock_tag{});
-  }
-  cache.emplace(std::pair<int, int>{m, n}, plans);
-  return plans;
+  return cached_plan<PrunedC2rPlans>(std::pair<int, int>{m, n}, [&]() -> std::shared_ptr<const PrunedC2rPlans> {
+    const int zs = n / 2, half = m / 2 + 1;
+    const std::size_t lines = static_cast<std::size_t>(n) * zs, xs = x_pass_stride(lines);
+    auto xin = fftw_doubles(2 * m * xs), xout = fftw_doubles(2 * m * xs);
+    auto yin = fftw_doubles(2 * static_cast<std::size_t>(m) * zs);
+    auto work = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
+    auto real = fftw_doubles(static_cast<std::size_t>(m) * m);
+    const auto cplx = [](const FftwDoubleBuffer& b) { return reinterpret_cast<fftw_complex*>(b.get()); };
+    auto plans = std::make_shared<PrunedC2rPlans>();
+    {
+      const int l = static_cast<int>(lines), st = static_cast<int>(xs);
+      const fftw_iodim dim{m, st, st};
+      const fftw_iodim loop{l, 1, 1};
+      plans->x = std::make_shared<const FftwPlan>(
+          fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD, FFTW_ESTIMATE),
+          FftwPlan::adopt_lock_tag{});
+    }
+    {
+      const fftw_iodim dim{m, zs, half};
+      const fftw_iodim loop{zs, 1, 1};
+      plans->y = std::make_shared<const FftwPlan>(
+          fftw_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, FFTW_ESTIMATE),
+          FftwPlan::adopt_lock_tag{});
+    }
+    {
+      const fftw_iodim dim{m, 1, 1};
+      const fftw_iodim loop{m, half, m};
+      plans->z = std::make_shared<const FftwPlan>(
+          fftw_plan_guru_dft_c2r(1, &dim, 1, &loop, cplx(work), real.get(),
+                                 FFTW_ESTIMATE | FFTW_PRESERVE_INPUT),
+          FftwPlan::adopt_lock_tag{});
+    }
+    return plans;
+  });
 }
 
 }  // namespace detail
@@ -349,60 +355,48 @@ namespace detail {
 // x-pass: in-place backward c2c along x (length m, stride rows * zs) of the
 // rows * zs lines of a compact [x][row][kz] buffer (rows = n - 1, zs = n / 2).
 inline std::shared_ptr<const FftwPlan> x_pass_plan(int m, int n) {
-  std::mutex& mutex = fftw_planner_mutex();
-  static std::map<std::pair<int, int>, std::shared_ptr<const FftwPlan>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find({m, n});
-  if (it != cache.end()) return it->second;
-  const int rows = n - 1, zs = n / 2;
-  auto buf = fftw_doubles(2 * static_cast<std::size_t>(m) * rows * zs);
-  auto* c = reinterpret_cast<fftw_complex*>(buf.get());
-  const fftw_iodim dim{m, rows * zs, rows * zs};
-  const fftw_iodim loops[2] = {{rows, zs, zs}, {zs, 1, 1}};
-  fftw_plan p = fftw_plan_guru_dft(1, &dim, 2, loops, c, c, FFTW_BACKWARD, FFTW_ESTIMATE);
-  auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
-  cache.emplace(std::pair<int, int>{m, n}, plan);
-  return plan;
+  return cached_plan<FftwPlan>(std::pair<int, int>{m, n}, [&]() -> std::shared_ptr<const FftwPlan> {
+    const int rows = n - 1, zs = n / 2;
+    auto buf = fftw_doubles(2 * static_cast<std::size_t>(m) * rows * zs);
+    auto* c = reinterpret_cast<fftw_complex*>(buf.get());
+    const fftw_iodim dim{m, rows * zs, rows * zs};
+    const fftw_iodim loops[2] = {{rows, zs, zs}, {zs, 1, 1}};
+    fftw_plan p = fftw_plan_guru_dft(1, &dim, 2, loops, c, c, FFTW_BACKWARD, FFTW_ESTIMATE);
+    auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
+    return plan;
+  });
 }
 
 // y-pass: in-place backward c2c along y (length m, stride m/2 + 1) of the
 // first zs columns of an m x (m/2 + 1) complex plane.
 inline std::shared_ptr<const FftwPlan> y_pass_plan(int m, int zs) {
-  std::mutex& mutex = fftw_planner_mutex();
-  static std::map<std::pair<int, int>, std::shared_ptr<const FftwPlan>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find({m, zs});
-  if (it != cache.end()) return it->second;
-  const int half = m / 2 + 1;
-  auto buf = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
-  auto* c = reinterpret_cast<fftw_complex*>(buf.get());
-  const fftw_iodim dim{m, half, half};
-  const fftw_iodim loop{zs, 1, 1};
-  fftw_plan p = fftw_plan_guru_dft(1, &dim, 1, &loop, c, c, FFTW_BACKWARD, FFTW_ESTIMATE);
-  auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
-  cache.emplace(std::pair<int, int>{m, zs}, plan);
-  return plan;
+  return cached_plan<FftwPlan>(std::pair<int, int>{m, zs}, [&]() -> std::shared_ptr<const FftwPlan> {
+    const int half = m / 2 + 1;
+    auto buf = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
+    auto* c = reinterpret_cast<fftw_complex*>(buf.get());
+    const fftw_iodim dim{m, half, half};
+    const fftw_iodim loop{zs, 1, 1};
+    fftw_plan p = fftw_plan_guru_dft(1, &dim, 1, &loop, c, c, FFTW_BACKWARD, FFTW_ESTIMATE);
+    auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
+    return plan;
+  });
 }
 
 // z-pass: c2r along z of the m rows of an m x (m/2 + 1) complex plane into an
 // m x m real plane (destroys its input). FFTW_UNALIGNED: the output is the
 // caller's buffer, of any alignment.
 inline std::shared_ptr<const FftwPlan> z_pass_plan(int m) {
-  std::mutex& mutex = fftw_planner_mutex();
-  static std::map<int, std::shared_ptr<const FftwPlan>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find(m);
-  if (it != cache.end()) return it->second;
-  const int half = m / 2 + 1;
-  auto in = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
-  auto out = fftw_doubles(static_cast<std::size_t>(m) * m);
-  const fftw_iodim dim{m, 1, 1};
-  const fftw_iodim loop{m, half, m};
-  fftw_plan p = fftw_plan_guru_dft_c2r(1, &dim, 1, &loop, reinterpret_cast<fftw_complex*>(in.get()),
-                                       out.get(), FFTW_ESTIMATE | FFTW_UNALIGNED);
-  auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
-  cache.emplace(m, plan);
-  return plan;
+  return cached_plan<FftwPlan>(m, [&]() -> std::shared_ptr<const FftwPlan> {
+    const int half = m / 2 + 1;
+    auto in = fftw_doubles(2 * static_cast<std::size_t>(m) * half);
+    auto out = fftw_doubles(static_cast<std::size_t>(m) * m);
+    const fftw_iodim dim{m, 1, 1};
+    const fftw_iodim loop{m, half, m};
+    fftw_plan p = fftw_plan_guru_dft_c2r(1, &dim, 1, &loop, reinterpret_cast<fftw_complex*>(in.get()),
+                                         out.get(), FFTW_ESTIMATE | FFTW_UNALIGNED);
+    auto plan = std::make_shared<const FftwPlan>(p, FftwPlan::adopt_lock_tag{});
+    return plan;
+  });
 }
 
 }  // namespace detail
@@ -562,45 +556,41 @@ struct PairPlans {
 };
 
 inline std::shared_ptr<const PairPlans> pair_plans(int m, int n) {
-  std::mutex& mutex = fftw_planner_mutex();
-  static std::map<std::pair<int, int>, std::shared_ptr<const PairPlans>> cache;
-  const std::unique_lock<std::mutex> lock(mutex);
-  auto it = cache.find({m, n});
-  if (it != cache.end()) return it->second;
-  const std::size_t lines = static_cast<std::size_t>(n) * n, xs = x_pass_stride(lines);
-  const std::size_t mm = static_cast<std::size_t>(m) * m;
-  auto xin = fftw_floats(2 * m * xs), xout = fftw_floats(2 * m * xs);
-  auto yin = fftw_floats(2 * static_cast<std::size_t>(m) * n);
-  auto work = fftw_floats(2 * mm), out = fftw_floats(2 * mm);
-  const auto cplx = [](const FftwFloatBuffer& b) { return reinterpret_cast<fftwf_complex*>(b.get()); };
-  auto plans = std::make_shared<PairPlans>();
-  const auto adopt = [](fftwf_plan p) {
-    return std::make_shared<const FftwfPlan>(p, FftwPlan::adopt_lock_tag{});
-  };
-  {
-    const int l = static_cast<int>(lines), st = static_cast<int>(xs);
-    const fftw_iodim dim{m, st, st};
-    const fftw_iodim loop{l, 1, 1};
-    plans->x = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD,
-                                         FFTW_ESTIMATE));
-  }
-  {
-    // The second run starts N / 2 complex floats in: SIMD-aligned like the
-    // first only if N / 2 is even.
-    const unsigned flags = FFTW_ESTIMATE | (n % 4 == 0 ? 0u : static_cast<unsigned>(FFTW_UNALIGNED));
-    const fftw_iodim dim{m, n, m};
-    const fftw_iodim loop{n / 2, 1, 1};
-    plans->y = adopt(
-        fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, flags));
-  }
-  {
-    const fftw_iodim dim{m, 1, 1};
-    const fftw_iodim loop{m, m, m};
-    plans->z = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(work), cplx(out), FFTW_BACKWARD,
-                                         FFTW_ESTIMATE));
-  }
-  cache.emplace(std::pair<int, int>{m, n}, plans);
-  return plans;
+  return cached_plan<PairPlans>(std::pair<int, int>{m, n}, [&]() -> std::shared_ptr<const PairPlans> {
+    const std::size_t lines = static_cast<std::size_t>(n) * n, xs = x_pass_stride(lines);
+    const std::size_t mm = static_cast<std::size_t>(m) * m;
+    auto xin = fftw_floats(2 * m * xs), xout = fftw_floats(2 * m * xs);
+    auto yin = fftw_floats(2 * static_cast<std::size_t>(m) * n);
+    auto work = fftw_floats(2 * mm), out = fftw_floats(2 * mm);
+    const auto cplx = [](const FftwFloatBuffer& b) { return reinterpret_cast<fftwf_complex*>(b.get()); };
+    auto plans = std::make_shared<PairPlans>();
+    const auto adopt = [](fftwf_plan p) {
+      return std::make_shared<const FftwfPlan>(p, FftwPlan::adopt_lock_tag{});
+    };
+    {
+      const int l = static_cast<int>(lines), st = static_cast<int>(xs);
+      const fftw_iodim dim{m, st, st};
+      const fftw_iodim loop{l, 1, 1};
+      plans->x = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(xin), cplx(xout), FFTW_BACKWARD,
+                                           FFTW_ESTIMATE));
+    }
+    {
+      // The second run starts N / 2 complex floats in: SIMD-aligned like the
+      // first only if N / 2 is even.
+      const unsigned flags = FFTW_ESTIMATE | (n % 4 == 0 ? 0u : static_cast<unsigned>(FFTW_UNALIGNED));
+      const fftw_iodim dim{m, n, m};
+      const fftw_iodim loop{n / 2, 1, 1};
+      plans->y = adopt(
+          fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(yin), cplx(work), FFTW_BACKWARD, flags));
+    }
+    {
+      const fftw_iodim dim{m, 1, 1};
+      const fftw_iodim loop{m, m, m};
+      plans->z = adopt(fftwf_plan_guru_dft(1, &dim, 1, &loop, cplx(work), cplx(out), FFTW_BACKWARD,
+                                           FFTW_ESTIMATE));
+    }
+    return plans;
+  });
 }
 
 }  // namespace detail
