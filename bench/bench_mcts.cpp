@@ -113,11 +113,12 @@ namespace {
 // The same decisions with the planner's approximations: the segment flow map
 // (plan/segment_map.hpp) alone, and with the 10 m wind grid
 // (plan/wind_grid.hpp) as well.
-soaring::MctsParams mapped(int playouts, double grid = 0.0) {
+soaring::MctsParams mapped(int playouts, double grid = 0.0, int batch = 1) {
   soaring::MctsParams p;
   p.playouts = playouts;
   p.segment_map = true;
   p.wind_grid.spacing = grid;
+  p.batch = batch;
   return p;
 }
 
@@ -150,5 +151,22 @@ void BM_MctsDecisionNoInformationMap(benchmark::State& state) {
   run_decisions(state, soaring::NoInformation{}, mapped(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionNoInformationMap)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// Batched playouts (MctsParams::batch): the argument is the batch, with the
+// segment map, 10^4 playouts.
+void BM_MctsDecisionNoInformationBatch(benchmark::State& state) {
+  run_decisions(state, soaring::NoInformation{}, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionNoInformationBatch)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+
+void BM_MctsDecisionFullBatch(benchmark::State& state) {
+  run_decisions(state, full_predictor(), mapped(10000, 0.0, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionFullBatch)->Arg(8)->Unit(benchmark::kMillisecond);
+
+void BM_MctsDecisionGpBatch(benchmark::State& state) {
+  run_decisions(state, scene().gp, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MctsDecisionGpBatch)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -124,7 +124,7 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
 #if defined(_OPENMP)
   const int saved = omp_get_max_threads();
   // Default planner, and the planner with its approximations (segment map,
-  // wind grid): each planner's tables and grids are its own.
+  // wind grid, batched playouts): each planner's tables and grids are its own.
   const auto fly = [](int threads, bool fast) {
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
@@ -137,6 +137,7 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
     mp.playouts = 300;
     mp.segment_map = fast;
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
+    mp.batch = fast ? 8 : 1;
     Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>> flight(wind, glider);
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);

@@ -91,23 +91,70 @@ TEST_CASE("with a zero-wind predictor MCTS flies straight") {
 }
 
 TEST_CASE("every playout is backed up: root-child visits add up to the playouts") {
+  // Sequential UCT and batched playouts (the last batch of 1500 / 64 is
+  // partial): the virtual visits of a batch are undone, each playout counts
+  // once and creates one node.
+  for (const int batch : {1, 8, 64}) {
+    CAPTURE(batch);
+    const Glider glider;
+    MctsParams p;
+    p.playouts = 1500;
+    p.depth = 8;
+    p.batch = batch;
+    Mcts<NoInformation> mcts(glider, p, 3, 1);
+    const MctsDecision d = mcts.decide(level_flight(), NoInformation{}, 0.0, 0);
+    CHECK(d.visits[0] + d.visits[1] + d.visits[2] == p.playouts);
+    // One new node per playout, plus the unvisited siblings allocated with it.
+    const auto nodes = mcts.nodes();
+    int visited = 0;
+    for (const auto& n : nodes) visited += n.visits > 0 ? 1 : 0;
+    CHECK(visited == p.playouts + 1);
+    CHECK(nodes[0].visits == p.playouts);
+    // An expanded node's visits are its children's plus the one playout
+    // that ended there when it was created (none for the root), and the
+    // root's value is the visit-weighted mean of its children's.
+    bool counts = true;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const auto& n = nodes[i];
+      if (n.first_child < 0) continue;
+      int sum = 0;
+      for (int c = 0; c < n.child_count; ++c) sum += nodes[n.first_child + c].visits;
+      counts = counts && sum + (i == 0 ? 0 : 1) == n.visits;
+    }
+    CHECK(counts);
+    double mean = 0.0;
+    for (int c = 0; c < d.children; ++c) mean += d.values[c] * d.visits[c];
+    CHECK(nodes[0].value == doctest::Approx(mean / p.playouts).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("batched playouts: the same decisions in the clear cases, reproducible") {
+  // Virtual visits change which leaves a batch explores, not what a good
+  // path is: in still air the batched planner also rolls out of a 30 deg
+  // bank (its root values differ by ~0.025 v_c^2, five times the level
+  // flight case's margin, which sampling noise can invert), and towards a
+  // thermal it also turns in with a positive predicted gain.
   const Glider glider;
   MctsParams p;
-  p.playouts = 1500;
-  p.depth = 8;
-  Mcts<NoInformation> mcts(glider, p, 3, 1);
-  const MctsDecision d = mcts.decide(level_flight(), NoInformation{}, 0.0, 0);
-  CHECK(d.visits[0] + d.visits[1] + d.visits[2] == p.playouts);
-  // One new node per playout, plus the unvisited siblings allocated with it.
-  const auto nodes = mcts.nodes();
-  int visited = 0;
-  for (const auto& n : nodes) visited += n.visits > 0 ? 1 : 0;
-  CHECK(visited == p.playouts + 1);
-  CHECK(nodes[0].visits == p.playouts);
-  // The root value is the mean of the children's values weighted by visits.
-  double mean = 0.0;
-  for (int c = 0; c < d.children; ++c) mean += d.values[c] * d.visits[c];
-  CHECK(nodes[0].value == doctest::Approx(mean / p.playouts).epsilon(1e-12));
+  p.playouts = 2000;
+  p.batch = 8;
+  Mcts<NoInformation> still(glider, p, 7, 0);
+  const GliderState banked = level_flight(3 * glider.params().bank_step());
+  for (int k = 0; k < 5; ++k) CHECK(still.decide(banked, NoInformation{}, 0.5 * k, k).move == -1);
+  ThermalParams tp;
+  tp.x = 0.0;
+  tp.y = 0.0;
+  const Thermal thermal(tp);
+  const KnownWind<Thermal> known(thermal);
+  p.playouts = 4000;
+  Mcts<KnownWind<Thermal>> a(glider, p, 1, 0), b(glider, p, 1, 0);
+  const GliderState s{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
+  const MctsDecision da = a.decide(s, known, 0.0, 0);
+  CHECK(da.move == 1);
+  CHECK(da.expected_gain > 0.0);
+  const MctsDecision db = b.decide(s, known, 0.0, 0);
+  CHECK(db.values == da.values);
+  CHECK(db.visits == da.visits);
 }
 
 TEST_CASE("MCTS decisions are reproducible and keyed by (seed, glider, decision)") {

@@ -157,6 +157,10 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
       {"playouts 0", [](StudyConfig& c) { c.planner.playouts = 0; }, "playouts"},
       {"depth 0", [](StudyConfig& c) { c.planner.depth = 0; }, "depth"},
       {"depth -1", [](StudyConfig& c) { c.planner.depth = -1; }, "depth"},
+      {"batch 0", [](StudyConfig& c) { c.planner.batch = 0; }, "batch"},
+      {"batch 65", [](StudyConfig& c) { c.planner.batch = 65; }, "batch"},
+      {"wind-grid negative", [](StudyConfig& c) { c.planner.wind_grid.spacing = -1.0; },
+       "wind-grid"},
       {"sigma -1", [](StudyConfig& c) { c.sigma = -1.0; }, "sigma"},
       {"threads -1", [](StudyConfig& c) { c.threads = -1; }, "threads"},
       {"record interval 0", [](StudyConfig& c) { c.flight.record_interval = 0.0; },
@@ -677,6 +681,22 @@ TEST_CASE("study dynamics: the key selects glider or sailplane; an unknown value
   // The sailplane's own checks run for a sailplane study.
   c.sailplane.lift_coefficient_max = 1.45;
   CHECK(rejected_key(c) == "SailplaneParams.lift_coefficient_max");
+}
+
+TEST_CASE("the planner's approximations are written to config.toml only when on") {
+  StudyConfig c = tiny();
+  const std::string plain = to_toml(c);
+  CHECK(plain.find("segment-map") == std::string::npos);
+  CHECK(plain.find("batch") == std::string::npos);
+  CHECK(plain.find("wind-grid") == std::string::npos);
+  c.planner.segment_map = true;
+  c.planner.batch = 8;
+  c.planner.wind_grid.spacing = 10.0;
+  CHECK(rejected_key(c) == "");
+  const std::string fast = to_toml(c);
+  CHECK(fast.find("segment-map = true\n") != std::string::npos);
+  CHECK(fast.find("batch = 8\n") != std::string::npos);
+  CHECK(fast.find("wind-grid = 10\n") != std::string::npos);
 }
 
 TEST_CASE("study run_task flies the configured dynamics") {

@@ -1,4 +1,5 @@
-// Planning accuracy: the fast planner (segment flow map, wind grid) and the
+// Planning accuracy: the fast planner (segment flow map, batched playouts,
+// optionally the wind grid) and the
 // default coarse planner against the reference planner (fine integration: 10
 // RK4 steps per segment with the predictor at every stage, no grid), in
 // situations taken from real flights.
@@ -11,13 +12,15 @@
 //   reference B   the reference planner, another playout seed: how often the
 //                 reference agrees with itself (the noise floor);
 //   coarse        the default planner (one RK4 step per segment);
-//   fast          the planner with the approximations (--grid spacing).
+//   fast          the planner with the approximations (--map, --batch,
+//                 --grid spacing).
 // Reported per cell: how often B, coarse and fast choose A's move, and the
 // error of each one's expected gain for its chosen move against A's value of
 // that move, relative to the spread (max - min) of A's root values. Prints a
 // Markdown table (docs/planning.md); --csv writes one row per situation.
 //
-//   planning_accuracy [--situations 50] [--playouts 10000] [--memory 40] [--grid 10] [--seed 1]
+//   planning_accuracy [--situations 50] [--playouts 10000] [--memory 40]
+//                     [--map true] [--batch 8] [--grid 0] [--seed 1]
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
@@ -82,7 +85,9 @@ double relative_error(const MctsDecision& a, const MctsDecision& o) {
 int main(int argc, char** argv) {
   CLI::App app{"soaring planning_accuracy: fast and coarse planners against the reference"};
   int situations = 50, memory = 40, playouts = 10000;
-  double grid = 10.0;
+  double grid = 0.0;
+  bool map = true;
+  int batch = 8;
   std::uint64_t seed = 1;
   std::string csv;
   app.add_option("--situations", situations, "situations per tau_c and predictor")
@@ -91,6 +96,9 @@ int main(int argc, char** argv) {
   app.add_option("--memory", memory, "GP memory M")->check(CLI::Range(1, 200));
   app.add_option("--grid", grid, "wind grid spacing of the fast planner [m] (0: none)")
       ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--map", map, "segment flow map in the fast planner (default true)");
+  app.add_option("--batch", batch, "playouts in flight in the fast planner (default 8)")
+      ->check(CLI::Range(1, MctsParams::max_batch));
   app.add_option("--seed", seed, "random seed");
   app.add_option("--csv", csv, "write one row per situation to this CSV");
   CLI11_PARSE(app, argc, argv);
@@ -103,7 +111,8 @@ int main(int argc, char** argv) {
     reference.segment_steps = glider.params().steps_per_decision();
     reference.wind_sampling = WindSampling::per_stage;
     MctsParams fast = coarse;
-    fast.segment_map = true;
+    fast.segment_map = map;
+    fast.batch = batch;
     fast.wind_grid.spacing = grid;
     fast.validate();
     reference.validate();

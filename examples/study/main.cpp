@@ -252,6 +252,19 @@ int main(int argc, char** argv) {
   auto* o_playouts =
       app.add_option("--playouts", playouts, "MCTS playouts per decision (preset: 10000 / 1000)");
   auto* o_depth = app.add_option("--depth", depth, "MCTS depth in decisions (preset: 20 / 12)");
+  bool segment_map = false;
+  int batch = 1;
+  double wind_grid = 0;
+  auto* o_map = app.add_option("--segment-map", segment_map,
+                               "true: planned segments from the tabulated segment flow map "
+                               "instead of an RK4 step (default false; "
+                               "docs/planning.md#segment-map)");
+  auto* o_batch = app.add_option("--batch", batch,
+                                 "MCTS playouts in flight, 1..64 (default 1: sequential UCT; "
+                                 "docs/planning.md#batched-playouts)");
+  auto* o_grid = app.add_option("--wind-grid", wind_grid,
+                                "spacing [m] of the planner's local wind grid, 0: off (default; "
+                                "docs/planning.md#wind-grid)");
   auto* o_seed = app.add_option("--seed", seed, "seed of fields, starts and planners (default 1)");
   auto* o_record =
       app.add_option("--record-interval", record_interval,
@@ -333,6 +346,12 @@ int main(int argc, char** argv) {
       config.planner.playouts = playouts;
     if (o_depth->count())
       config.planner.depth = depth;
+    if (o_map->count())
+      config.planner.segment_map = segment_map;
+    if (o_batch->count())
+      config.planner.batch = batch;
+    if (o_grid->count())
+      config.planner.wind_grid.spacing = wind_grid;
     if (o_seed->count()) {
       detail::require(seed >= 0, "seed", seed, "an integer >= 0");
       config.seed = static_cast<std::uint64_t>(seed);

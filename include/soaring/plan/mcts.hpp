@@ -67,6 +67,7 @@ enum class WindSampling {
 };
 
 struct MctsParams {
+  static constexpr int max_batch = 64;
   int depth = 20;             // decisions per planned path (10 s at 0.5 s)
   int playouts = 10000;       // per decision
   double exploration = 0.5;   // C of the UCT bonus, >= 0
@@ -84,6 +85,13 @@ struct MctsParams {
   // (plan/wind_grid.hpp; spacing 0: the plan at every query). Needs
   // segment_midpoint sampling.
   WindGridParams wind_grid{};
+  // Playouts in flight (docs/planning.md#batched-playouts): 1 is plain
+  // sequential UCT. With batch > 1 the planner selects `batch` leaves one
+  // after another, each descent counting the earlier ones of the batch as
+  // visits without a value (virtual visits), then flies their random
+  // completions interleaved (independent dependency chains for the CPU to
+  // overlap) and backs them up in order. Deterministic for any value.
+  int batch = 1;
 
   static MctsParams paper() { return {}; }
   // The authors' code: depth 12 (at 1 s decisions), 1000 playouts.
@@ -102,6 +110,8 @@ struct MctsParams {
                     exploration, "a finite number >= 0");
     detail::require(segment_steps >= 1 && segment_steps <= 1000, "MctsParams.segment_steps",
                     segment_steps, "an integer in [1, 1000]");
+    detail::require(batch >= 1 && batch <= max_batch, "MctsParams.batch", batch,
+                    "an integer in [1, 64]");
     detail::require(!segment_map || wind_sampling == WindSampling::segment_midpoint,
                     "MctsParams.segment_map", segment_map,
                     "false unless wind_sampling is segment_midpoint");
@@ -212,7 +222,12 @@ class Mcts {
     root.parent = -1;
     root.depth = 0;
 
-    for (int p = 0; p < params_.playouts; ++p) playout(decision, static_cast<std::uint64_t>(p));
+    if (params_.batch == 1) {
+      for (int p = 0; p < params_.playouts; ++p) playout(decision, static_cast<std::uint64_t>(p));
+    } else {
+      for (int p = 0; p < params_.playouts; p += params_.batch)
+        playout_batch(decision, p, std::min(params_.batch, params_.playouts - p));
+    }
     // The search ran on hot_ and meta_; the nodes carry the statistics too.
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       nodes_[i].value = hot_[i].value;
@@ -412,12 +427,14 @@ class Mcts {
                : 1.0 / std::sqrt(static_cast<double>(n));
   }
 
-  void playout(std::uint64_t decision, std::uint64_t p) {
-    path_.clear();
+  // Selection and expansion from the root: appends the path's nodes to
+  // path_ and returns the leaf (a new node, or a node at depth d). With
+  // `virtual_visits` every node on the path counts one visit at once.
+  int descend(bool virtual_visits) {
     int index = 0;
     path_.push_back(0);
+    if (virtual_visits) ++hot_[0].visits;
     const int d = params_.depth;
-    // Selection and expansion.
     const bool reuse = params_.reuse_subtree;
     while (meta_[static_cast<std::size_t>(index)].depth < d) {
       if (hot_[static_cast<std::size_t>(index)].first_child < 0) expand(index);
@@ -434,34 +451,97 @@ class Mcts {
       // A node's cached state is from this decision unless it came with a
       // reused subtree.
       if (created || (reuse && nodes_[next].stamp != stamp_)) refresh(next);
+      if (created && virtual_visits)  // a neutral value until its first score
+        hot_[static_cast<std::size_t>(next)].value = hot_[static_cast<std::size_t>(index)].value;
       index = next;
       path_.push_back(index);
+      if (virtual_visits) ++hot_[static_cast<std::size_t>(index)].visits;
       if (created) break;
     }
-    // Random completion to depth d.
-    const Node& leaf = nodes_[index];
-    double end_energy = leaf.end_energy;
-    if (leaf.depth < d) {
-      State x = leaf.state;
-      // One 32-bit uniform per move, eight per Philox call; the pick
-      // floor(u32 * count / 2^32) is uniform to 2^-32.
-      std::array<std::uint64_t, 4> words{};
-      std::uint64_t call = 0;
-      for (int k = leaf.depth, j = 0; k < d; ++k, ++j) {
-        if ((j & 7) == 0) words = rng_.bits(glider_, decision, p, call++);
-        const std::uint64_t u32 = (words[(j & 7) >> 1] >> (32 * (j & 1))) & 0xffffffffULL;
-        const Moves m = dynamics_.moves(x);
-        const int pick = static_cast<int>((u32 * static_cast<std::uint64_t>(m.count)) >> 32);
-        dynamics_.apply(x, m.move[static_cast<std::size_t>(pick)]);
-        end_energy = fly_segment(k, x);
-      }
-    }
-    const double score = end_energy - start_energy_;
-    for (const int i : path_) {
-      Hot& n = hot_[static_cast<std::size_t>(i)];
+    return index;
+  }
+
+  // The score of playout p's path as the running mean of every node on
+  // path[0, len).
+  void backup(const int* path, std::size_t len, double score) {
+    for (std::size_t i = 0; i < len; ++i) {
+      Hot& n = hot_[static_cast<std::size_t>(path[i])];
       ++n.visits;
-      n.value += (score - n.value) / n.visits;
+      n.value = n.visits == 1 ? score : n.value + (score - n.value) / n.visits;
     }
+  }
+
+  // Random completion of one playout to depth d: the state, the segment
+  // index and the random words of one path below the tree.
+  struct Lane {
+    State x;
+    double end_energy = 0.0;
+    std::uint64_t p = 0, call = 0;
+    int k = 0, j = 0;
+    std::array<std::uint64_t, 4> words{};
+  };
+
+  // One random move and one segment of a lane. One 32-bit uniform per move,
+  // eight per Philox call; the pick floor(u32 * count / 2^32) is uniform to
+  // 2^-32.
+  void lane_step(Lane& l, std::uint64_t decision) {
+    const int j = l.j;
+    if ((j & 7) == 0) l.words = rng_.bits(glider_, decision, l.p, l.call++);
+    const std::uint64_t u32 = (l.words[(j & 7) >> 1] >> (32 * (j & 1))) & 0xffffffffULL;
+    const Moves m = dynamics_.moves(l.x);
+    const int pick = static_cast<int>((u32 * static_cast<std::uint64_t>(m.count)) >> 32);
+    dynamics_.apply(l.x, m.move[static_cast<std::size_t>(pick)]);
+    l.end_energy = fly_segment(l.k, l.x);
+    ++l.k;
+    ++l.j;
+  }
+
+  void start_lane(Lane& l, int leaf, std::uint64_t p) {
+    const Node& n = nodes_[leaf];
+    l.x = n.state;
+    l.end_energy = n.end_energy;
+    l.p = p;
+    l.call = 0;
+    l.k = n.depth;
+    l.j = 0;
+  }
+
+  void playout(std::uint64_t decision, std::uint64_t p) {
+    path_.clear();
+    const int leaf = descend(false);
+    Lane& l = lanes_[0];
+    start_lane(l, leaf, p);
+    while (l.k < params_.depth) lane_step(l, decision);
+    backup(path_.data(), path_.size(), l.end_energy - start_energy_);
+  }
+
+  // Playouts p0 .. p0 + count - 1 in flight together (MctsParams::batch):
+  // the same random moves per playout as sequentially, leaves chosen with
+  // the earlier ones of the batch as virtual visits.
+  void playout_batch(std::uint64_t decision, int p0, int count) {
+    path_.clear();
+    const auto n = static_cast<std::size_t>(count);
+    for (std::size_t b = 0; b < n; ++b) {
+      path_start_[b] = path_.size();
+      const int leaf = descend(true);
+      start_lane(lanes_[b], leaf, static_cast<std::uint64_t>(p0) + b);
+    }
+    path_start_[n] = path_.size();
+    // Undo the virtual visits; the backups below count each playout once.
+    for (const int i : path_) --hot_[static_cast<std::size_t>(i)].visits;
+    // Interleaved completions: one segment of every unfinished lane per round.
+    const int d = params_.depth;
+    for (bool busy = true; busy;) {
+      busy = false;
+      for (std::size_t b = 0; b < n; ++b)
+        if (lanes_[b].k < d) {
+          lane_step(lanes_[b], decision);
+          busy = true;
+        }
+    }
+    for (std::size_t b = 0; b < n; ++b)
+      backup(path_.data() + path_start_[b], path_start_[b + 1] - path_start_[b],
+             lanes_[b].end_energy - start_energy_);
   }
 
   D dynamics_;
@@ -484,7 +564,9 @@ class Mcts {
   std::vector<Node> nodes_, scratch_;
   std::vector<Hot> hot_;
   std::vector<Meta> meta_;
-  std::vector<int> path_;
+  std::vector<int> path_;  // the paths of the playouts in flight, one after another
+  std::array<std::size_t, MctsParams::max_batch + 1> path_start_{};
+  std::array<Lane, MctsParams::max_batch> lanes_{};
   std::vector<double> times_;
   plan_t<P> plan_;
   WindGrid<plan_t<P>> grid_;

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -105,14 +106,14 @@ class SegmentMap {
     detail::catmull_rom(fx, wx);
     detail::catmull_rom(fz, wz);
     // Nodes ix - 1 .. ix + 2 are stored at ix .. ix + 3 (one ghost below).
+    // Each node is one 8-lane vector (a, b, c, dx, dy, dz, pad, pad).
     const double* base = tables_[c]->data() + (static_cast<std::size_t>(ix) * nz_ + iz) * lanes;
-    alignas(64) double out[lanes] = {};
+    lane_vec out = {};
     for (int a = 0; a < 4; ++a) {
-      alignas(64) double row[lanes] = {};
       const double* p = base + static_cast<std::size_t>(a) * nz_ * lanes;
-      for (int b = 0; b < 4; ++b)
-        for (int k = 0; k < lanes; ++k) row[k] += wz[b] * p[b * lanes + k];
-      for (int k = 0; k < lanes; ++k) out[k] += wx[a] * row[k];
+      const lane_vec row = wz[0] * load(p) + wz[1] * load(p + lanes) +
+                           wz[2] * load(p + 2 * lanes) + wz[3] * load(p + 3 * lanes);
+      out += wx[a] * row;
     }
     const double inv = 1.0 / vh;
     const double ch = v.x * inv, sh = v.y * inv;
@@ -134,6 +135,14 @@ class SegmentMap {
 
  private:
   static constexpr int lanes = 8;  // a, b, c, dx, dy, dz and two pad lanes
+  // One node as a vector (GCC/Clang vector extension: AVX-512, two AVX or
+  // four SSE2 registers, whatever the target has).
+  using lane_vec = double __attribute__((vector_size(lanes * sizeof(double))));
+  static lane_vec load(const double* p) noexcept {
+    lane_vec v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
 
   // The exact (substeps RK4) segment from every grid node, with the controls
   // of `like`.

@@ -72,6 +72,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <deque>
 #include <limits>
@@ -89,6 +90,40 @@
 namespace soaring {
 
 namespace detail {
+// For i < n (a multiple of 8): c = int(u_i < last ? u_i : last) (NaN takes
+// `last`), off_i = 4 c, u_i -= c; eight lanes at a time (GCC/Clang vector
+// dx^2 + dy^2 + dz^2 with one rounding pattern wherever it is inlined and
+// however the loop around it is vectorised (explicit FMAs where the target
+// has them, plain operations otherwise), so that the predictor and its
+// fixed-time slices compute bit-identical distances.
+inline double gp_norm2(double dx, double dy, double dz) noexcept {
+#if defined(__FMA__)
+  return std::fma(dz, dz, std::fma(dy, dy, dx * dx));
+#else
+  return dx * dx + dy * dy + dz * dz;
+#endif
+}
+
+// extensions: one AVX-512 register, or narrower ones on other targets).
+inline void gp_cells(double* u, int* off, int n, double last) noexcept {
+  using d8 = double __attribute__((vector_size(64)));
+  using l8 = long long __attribute__((vector_size(64)));
+  using i8 = int __attribute__((vector_size(32)));
+  const d8 lv = {last, last, last, last, last, last, last, last};
+  for (int i = 0; i < n; i += 8) {
+    d8 ui;
+    std::memcpy(&ui, u + i, sizeof ui);
+    const l8 below = ui < lv;  // all ones where u < last (false for NaN)
+    const d8 uc = reinterpret_cast<d8>((reinterpret_cast<l8>(ui) & below) |
+                                       (reinterpret_cast<l8>(lv) & ~below));
+    const i8 cell = __builtin_convertvector(uc, i8);
+    const i8 o = cell * 4;
+    const d8 frac = ui - __builtin_convertvector(cell, d8);
+    std::memcpy(off + i, &o, sizeof o);
+    std::memcpy(u + i, &frac, sizeof frac);
+  }
+}
+
 
 // y = B x for the leading n x n block of a column-major B with leading
 // dimension ld: column axpys (vectorise without reassociating sums, so the
@@ -584,37 +619,40 @@ class GaussianProcess {
       const double* xs = soa_.data() + i0;
       const double* ys = xs + p;
       const double* zs = ys + p;
+      // The distances as GaussianProcess::kernel_chunk computes them
+      // (gp_norm2: bit-identical), and zeros up to whole 8-lane blocks for
+      // the vector code below.
+      const int lenp = (len + 7) & ~7;
       alignas(64) std::array<double, chunk> r;
       for (int i = 0; i < len; ++i) {
         const double dx = x.x - xs[i], dy = x.y - ys[i], dz = x.z - zs[i];
-        r[i] = dx * dx + dy * dy + dz * dz;
+        r[i] = detail::gp_norm2(dx, dy, dz);
       }
+      // Eigen's vectorised sqrt is not correctly rounded (it refines an
+      // approximate reciprocal square root) and its tail is scalar: the same
+      // length as the parent's keeps the same lanes on each path.
       Eigen::Map<Eigen::ArrayXd> rm(r.data(), len);
       rm = rm.sqrt();
+      for (int i = len; i < lenp; ++i) r[i] = 0.0;
       const double* lag = soa_.data() + 6 * p + i0;
       const K& kernel = gp_->kernel_;
       if constexpr (raw) {
         // u = sqrt(r / r_max) n_r, the cell and the cubic, as Slice::operator()
-        // (bit-identical); the clamp before the conversion keeps the index
+        // (to the rounding of Eigen's sqrt); the clamp before the conversion keeps the index
         // in range for any r (also NaN), those lookups are redone below.
         alignas(64) std::array<double, chunk> u;
         const double rs = r_scale_, rmax = r_max_, last = static_cast<double>(cells_ - 1);
         int far = 0;
-        for (int i = 0; i < len; ++i) {
-          u[i] = r[i] * rs;
-          far |= !(r[i] <= rmax) ? 1 : 0;
-        }
+        for (int i = 0; i < len; ++i) far |= !(r[i] <= rmax) ? 1 : 0;
+        for (int i = 0; i < lenp; ++i) u[i] = r[i] * rs;
         Eigen::Map<Eigen::ArrayXd> um(u.data(), len);
         um = um.sqrt();
-        // Cell offsets and local coordinates with SIMD; then per sample four
-        // scalar loads from its own slice (no hardware gather) and the cubic.
+        // Cell offsets and local coordinates in 8-lane vectors (written
+        // out: with the default -ftrapping-math GCC does not vectorise the
+        // clamp's comparison); then per sample four scalar loads from its
+        // own slice (no hardware gather) and the cubic.
         alignas(64) std::array<int, chunk> off;
-        for (int i = 0; i < len; ++i) {
-          const double uc = u[i] < last ? u[i] : last;
-          const int cell = static_cast<int>(uc);
-          off[i] = 4 * cell;
-          u[i] -= cell;
-        }
+        detail::gp_cells(u.data(), off.data(), lenp, last);
         const double* const* base = base_.data() + i0;
         for (int i = 0; i < len; ++i) {
           const double a = u[i];
@@ -784,7 +822,7 @@ class GaussianProcess {
     alignas(64) std::array<double, chunk> r, dt;
     for (int i = 0; i < len; ++i) {
       const double dx = x.x - xs[i], dy = x.y - ys[i], dz = x.z - zs[i];
-      r[i] = dx * dx + dy * dy + dz * dz;
+      r[i] = detail::gp_norm2(dx, dy, dz);
       dt[i] = std::abs(t - ts[i]);
     }
     Eigen::Map<Eigen::ArrayXd> rm(r.data(), len);

@@ -267,7 +267,7 @@ struct StudyConfig {
   SailplaneParams sailplane{};
   // From the preset (no keys of their own).
   GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
-  MctsParams planner{};   // keys depth and playouts
+  MctsParams planner{};   // keys depth, playouts, segment-map, batch, wind-grid
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
 
@@ -368,6 +368,10 @@ struct StudyConfig {
     require(planner.playouts >= 1, "playouts", planner.playouts, "an integer >= 1");
     require(planner.depth >= 1 && planner.depth <= 200, "depth", planner.depth,
             "an integer in [1, 200]");
+    require(planner.batch >= 1 && planner.batch <= MctsParams::max_batch, "batch", planner.batch,
+            "an integer in [1, 64]");
+    require(std::isfinite(planner.wind_grid.spacing) && planner.wind_grid.spacing >= 0.0,
+            "wind-grid", planner.wind_grid.spacing, "a finite number of metres >= 0 (0: off)");
     require(threads >= 0, "threads", threads, "an integer >= 0 (0: OpenMP's default)");
     require(!out.empty(), "out", "\"\"", "a directory path");
     const double dt = glider.dt;
@@ -703,6 +707,14 @@ inline void append_run_log(const StudyConfig& c, const Task& t, int rank, double
     kinds.push_back("\"" + std::string(kind_name(k)) + "\"");
   // The dynamics keys only for the sailplane: a glider run's file is the
   // same as before the key existed, so earlier runs still --resume.
+  // The planner's approximations only when one is on (the same reason).
+  std::string planner_keys;
+  if (c.planner.segment_map)
+    planner_keys += "segment-map = true\n";
+  if (c.planner.batch != 1)
+    planner_keys += "batch = " + std::to_string(c.planner.batch) + "\n";
+  if (c.planner.wind_grid.spacing != 0.0)
+    planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
   std::string sailplane_keys;
   if (c.dynamics == DynamicsKind::sailplane)
     sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
@@ -727,7 +739,7 @@ inline void append_run_log(const StudyConfig& c, const Task& t, int rank, double
     << "depth = " << c.planner.depth << "\n"
     << "seed = " << c.seed << "\n"
     << "record-interval = " << detail::study::shortest(c.flight.record_interval) << "\n"
-    << sailplane_keys
+    << planner_keys << sailplane_keys
     << "# from the preset: decision interval "
     << detail::study::shortest(c.glider.decision_interval) << " s, dt "
     << detail::study::shortest(c.glider.dt) << " s, sample interval "
