@@ -16,11 +16,13 @@
 //                 --grid spacing).
 // Reported per cell: how often B, coarse and fast choose A's move, and the
 // error of each one's expected gain for its chosen move against A's value of
-// that move, relative to the spread (max - min) of A's root values. Prints a
+// that move, relative to the spread (max - min) of A's root values (the mean
+// of these ratios, and pooled: their numerators' sum over the spreads' sum,
+// which tiny-spread situations do not dominate). Prints a
 // Markdown table (docs/planning.md); --csv writes one row per situation.
 //
 //   planning_accuracy [--situations 50] [--playouts 10000] [--memory 40]
-//                     [--map true] [--batch 8] [--grid 0] [--seed 1]
+//                     [--map true] [--batch 8] [--grid 0] [--predictors both] [--seed 1]
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
@@ -66,6 +68,9 @@ Outcome plan(const Glider& glider, const MctsParams& mp, std::uint64_t seed, std
 struct Cell {
   int n = 0, agree_b = 0, agree_coarse = 0, agree_fast = 0;
   double err_b = 0.0, err_coarse = 0.0, err_fast = 0.0, max_fast = 0.0;
+  // Pooled: sum of |gain error| over sum of spreads (robust where a
+  // situation's spread is tiny and its relative error large).
+  double abs_b = 0.0, abs_coarse = 0.0, abs_fast = 0.0, spread = 0.0;
   double t_ref = 0.0, t_coarse = 0.0, t_fast = 0.0;
 };
 
@@ -99,6 +104,9 @@ int main(int argc, char** argv) {
   app.add_option("--map", map, "segment flow map in the fast planner (default true)");
   app.add_option("--batch", batch, "playouts in flight in the fast planner (default 8)")
       ->check(CLI::Range(1, MctsParams::max_batch));
+  std::string predictors = "both";
+  app.add_option("--predictors", predictors, "gp, full or both (default both)")
+      ->check(CLI::IsMember({"gp", "full", "both"}));
   app.add_option("--seed", seed, "random seed");
   app.add_option("--csv", csv, "write one row per situation to this CSV");
   CLI11_PARSE(app, argc, argv);
@@ -133,8 +141,9 @@ int main(int argc, char** argv) {
                    "gain_a_m,gain_fast_m,spread_m,err_b,err_coarse,err_fast\n");
 
     std::printf("| tau_c | predictor | situations | B agrees with A | coarse agrees | fast agrees "
-                "| mean error B / coarse / fast (of the spread) | max error fast | ms per decision "
-                "reference / coarse / fast |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+                "| mean error B / coarse / fast (of the spread) | pooled error B / coarse / fast "
+                "| max error fast | ms per decision reference / coarse / fast |\n"
+                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (const double tau : {32.0, WindParams::frozen}) {
       WindParams wp;
       wp.seed = seed;
@@ -150,6 +159,7 @@ int main(int argc, char** argv) {
       flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
       FullPredictor full(wind, full_information_params(glider.params(), coarse));
       for (int which = 0; which < 2; ++which) {
+        if ((which == 0 && predictors == "full") || (which == 1 && predictors == "gp")) continue;
         Cell cell;
         for (int i = 0; i < situations; ++i) {
           const auto id = static_cast<std::uint64_t>(i);
@@ -186,6 +196,10 @@ int main(int argc, char** argv) {
             lo = std::min(lo, a.d.values[k]);
             hi = std::max(hi, a.d.values[k]);
           }
+          cell.abs_b += eb * (hi - lo);
+          cell.abs_coarse += ec * (hi - lo);
+          cell.abs_fast += ef * (hi - lo);
+          cell.spread += hi - lo;
           if (rows)
             std::fprintf(rows, "%g,%s,%d,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", tau,
                          which == 0 ? "gp" : "full", i, a.d.move, b.d.move, c.d.move, f.d.move,
@@ -195,12 +209,14 @@ int main(int argc, char** argv) {
         }
         std::fprintf(stderr, "\n");
         const double n = cell.n;
-        std::printf("| %s | %s | %d | %.1f%% | %.1f%% | %.1f%% | %.2f%% / %.2f%% / %.2f%% | %.1f%% "
-                    "| %.0f / %.1f / %.1f |\n",
+        const double sp = cell.spread > 0.0 ? cell.spread : 1.0;
+        std::printf("| %s | %s | %d | %.1f%% | %.1f%% | %.1f%% | %.2f%% / %.2f%% / %.2f%% "
+                    "| %.2f%% / %.2f%% / %.2f%% | %.1f%% | %.0f / %.1f / %.1f |\n",
                     std::isinf(tau) ? "frozen" : (std::to_string(static_cast<int>(tau)) + " s").c_str(),
                     which == 0 ? "GP" : "full", cell.n, 100.0 * cell.agree_b / n,
                     100.0 * cell.agree_coarse / n, 100.0 * cell.agree_fast / n,
                     100.0 * cell.err_b / n, 100.0 * cell.err_coarse / n, 100.0 * cell.err_fast / n,
+                    100.0 * cell.abs_b / sp, 100.0 * cell.abs_coarse / sp, 100.0 * cell.abs_fast / sp,
                     100.0 * cell.max_fast, 1e3 * cell.t_ref / (2.0 * n), 1e3 * cell.t_coarse / n,
                     1e3 * cell.t_fast / n);
         std::fflush(stdout);
