@@ -111,8 +111,12 @@ class SegmentMap {
     lane_vec out = {};
     for (int a = 0; a < 4; ++a) {
       const double* p = base + static_cast<std::size_t>(a) * nz_ * lanes;
-      const lane_vec row = wz[0] * load(p) + wz[1] * load(p + lanes) +
-                           wz[2] * load(p + 2 * lanes) + wz[3] * load(p + 3 * lanes);
+      lane_vec n0, n1, n2, n3;
+      load(n0, p);
+      load(n1, p + lanes);
+      load(n2, p + 2 * lanes);
+      load(n3, p + 3 * lanes);
+      const lane_vec row = wz[0] * n0 + wz[1] * n1 + wz[2] * n2 + wz[3] * n3;
       out += wx[a] * row;
     }
     const double inv = 1.0 / vh;
@@ -138,11 +142,9 @@ class SegmentMap {
   // One node as a vector (GCC/Clang vector extension: AVX-512, two AVX or
   // four SSE2 registers, whatever the target has).
   using lane_vec = double __attribute__((vector_size(lanes * sizeof(double))));
-  static lane_vec load(const double* p) noexcept {
-    lane_vec v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
+  // By reference: a vector return value would change the ABI on targets
+  // without 512-bit registers (GCC's -Wpsabi).
+  static void load(lane_vec& v, const double* p) noexcept { std::memcpy(&v, p, sizeof v); }
 
   // The exact (substeps RK4) segment from every grid node, with the controls
   // of `like`.
