@@ -200,6 +200,27 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
        "sailplane-k"},
       {"wing-loading 0", [](StudyConfig& c) { c.sailplane.wing_loading = 0.0; }, "wing-loading"},
       {"empty out", [](StudyConfig& c) { c.out = ""; }, "out"},
+      {"duration 1e12 s", [](StudyConfig& c) { c.duration = 1e12; }, "duration"},
+      {"fields beyond 10^6", [](StudyConfig& c) { c.fields = 2000000; }, "fields"},
+      // 10^5 gliders x 2 x 10^6 rows x 2 x 112 B = 45 PB of tracks: beyond any
+      // machine's memory.
+      {"tracks beyond memory",
+       [](StudyConfig& c) {
+         c.gliders = 100000;
+         c.duration = 1e6;
+         c.t1 = 1e6;
+       },
+       "gliders"},
+      // 10^6 fields x 10^5 gliders x 2 configurations x 48 B = 9.6 PB of results.
+      {"results beyond memory",
+       [](StudyConfig& c) {
+         c.fields = 1000000;
+         c.gliders = 100000;
+         c.duration = 0.5;
+         c.t0 = 0.0;
+         c.t1 = 0.5;
+       },
+       "fields"},
   };
   for (const Case& k : cases) {
     CAPTURE(k.name);
@@ -739,4 +760,95 @@ TEST_CASE("study run_task flies the configured dynamics") {
   REQUIRE(partial_it != all.end());
   const Task partial = *partial_it;
   CHECK(run_task(c, partial).gliders.size() == static_cast<std::size_t>(c.gliders));
+}
+
+TEST_CASE("study integers: digits only, within the range, or an error naming the key") {
+  using detail::study::parse_integer;
+  CHECK(parse_integer("fields", "1000", 1, 2000) == 1000);
+  CHECK(parse_integer("seed", " +7 ", 0, 10) == 7);
+  CHECK(parse_integer("threads", "-1", -5, 5) == -1);
+  const auto message = [](const char* text) {
+    try {
+      (void)parse_integer("fields", text, 1, 1000000);
+    } catch (const soaring::invalid_argument& e) {
+      CHECK(e.parameter() == "fields");
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const char* bad : {"1e3", "10.0", "10 00", "", "ten", "0x10", "99999999999999999999",
+                          "0", "1000001"}) {
+    CAPTURE(bad);
+    const std::string m = message(bad);
+    CHECK(m.find("fields") != std::string::npos);
+    CHECK(m.find("[1, 1000000]") != std::string::npos);  // what is allowed
+  }
+}
+
+TEST_CASE("study config files: malformed lines and keys given twice are rejected with the line") {
+  using detail::study::check_config_text;
+  // What to_toml writes, and comments, blank lines, quoted '#'.
+  StudyConfig c = tiny();
+  CHECK_NOTHROW(check_config_text(to_toml(c), "config.toml"));
+  CHECK_NOTHROW(check_config_text("# a sweep\n\nfields = 2  # two\nout = \"a#b\"\n"
+                                  "tau-c = [16, \"inf\"]\nkinds = [\"random\", \"full\"]\n",
+                                  "run.toml"));
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* key;    // the key the error names
+    const char* shown;  // and a piece of the message: the line or the lines
+  };
+  const Case cases[] = {
+      {"key twice", "fields = 2\ngliders = 3\nfields = 4\n", "fields", "lines 1 and 3"},
+      {"unclosed list", "tau-c = [16, 32\n", "tau-c", "line 1"},
+      {"list closed twice", "memory = [2, 5]]\n", "memory", "line 1"},
+      {"unclosed quote", "out = \"runs\n", "config", "line 1"},
+      {"no '='", "fields 2\n", "config", "line 1"},
+      {"a section", "[study]\nfields = 2\n", "config", "line 1"},
+      {"no key", "= 2\n", "config", "line 1"},
+      {"no value", "\nfields =\n", "fields", "line 2"},
+      {"a bad key", "fie lds = 2\n", "config", "line 1"},
+  };
+  for (const Case& k : cases) {
+    CAPTURE(k.name);
+    std::string key, what;
+    try {
+      check_config_text(k.text, "run.toml");
+    } catch (const soaring::invalid_argument& e) {
+      key = e.parameter();
+      what = e.what();
+    }
+    CHECK(key == k.key);
+    CHECK(what.find(k.shown) != std::string::npos);
+    CHECK(what.find("run.toml") != std::string::npos);
+  }
+}
+
+TEST_CASE("study projection: CPU time from a calibration flight, disk from its files") {
+  TempDir tmp;
+  StudyConfig c = tiny(tmp.path / "never");
+  c.kinds = {GliderKind::random, GliderKind::partial};
+  c.memory = {2.0};
+  const RunProjection p = project_run(c, 2.0);
+  // 2 tau_c x 2 configurations x 2 fields.
+  CHECK(p.tasks == 8);
+  REQUIRE(p.calibration.size() == 2);
+  CHECK(p.calibration[0].configuration == "random");
+  CHECK(p.calibration[1].configuration == "partial_tm2");
+  double expected = 0.0;
+  for (const auto& k : p.calibration) {
+    CHECK(k.cpu_per_glider_second >= 0.0);
+    expected += k.cpu_per_glider_second * c.gliders * c.duration * 4.0;  // 4 tasks per kind
+  }
+  CHECK(p.cpu_seconds == doctest::Approx(expected).epsilon(1e-12));
+  // The disk projection against a real run of the same sweep: the series
+  // scale with rows (number widths vary a little between fields, hence 20%).
+  CHECK(!fs::exists(c.out));
+  c.out = tmp.path / "run";
+  for (const Task& t : prepare_output(c, false)) write_task(c, run_task(c, t));
+  double bytes = 0.0;
+  for (const auto& e : fs::directory_iterator(task_dir(c)))
+    if (e.path().extension() == ".csv") bytes += static_cast<double>(fs::file_size(e.path()));
+  CHECK(p.disk_bytes == doctest::Approx(bytes).epsilon(0.2));
 }

@@ -72,7 +72,13 @@ set(_study_bad_cases
   "dynamics_unknown|dynamics|--dynamics|balloon"
   "dynamics_unknown_in_config|dynamics|CONFIG=dynamics = balloon"
   "sailplane_k_negative|sailplane-k|--dynamics|sailplane|--sailplane-k|-0.01"
-  "wing_loading_zero|wing-loading|--dynamics|sailplane|--wing-loading|0")
+  "wing_loading_zero|wing-loading|--dynamics|sailplane|--wing-loading|0"
+  "config_key_twice|fields|CONFIG=fields = 2|CONFIG=gliders = 2|CONFIG=fields = 3"
+  "config_unclosed_list|tau-c|CONFIG=tau-c = [16, 32"
+  "config_malformed_line|just words|CONFIG=just words"
+  "fields_exponent|fields|--fields|1e3"
+  "playouts_beyond_int|playouts|--playouts|99999999999"
+  "duration_huge|duration|--duration|1e12")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)
@@ -83,3 +89,10 @@ foreach(_case IN LISTS _study_bad_cases)
       "-DWORK_DIR=${_study_work}/bad_${_name}" -P "${_study_script}")
   set_tests_properties(study.bad.${_name} PROPERTIES LABELS study TIMEOUT 60)
 endforeach()
+
+# (d) --dry-run: the task list, a projected CPU time and disk; exit 0 and
+# nothing written to --out.
+add_test(NAME study.dry_run
+  COMMAND "${CMAKE_COMMAND}" -DMODE=dry "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/dry" -P "${_study_script}")
+set_tests_properties(study.dry_run PROPERTIES LABELS study TIMEOUT 120)

@@ -26,6 +26,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
+#include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -205,11 +208,13 @@ int main(int argc, char** argv) {
   std::string dynamics;
   double sailplane_cd0 = 0, sailplane_k = 0, wing_loading = 0;
   std::vector<std::string> tau_list, memory_list, kind_list;
-  int fields = 0, gliders = 0, n = 0, playouts = 0, depth = 0, threads = 0;
+  // Integer keys are read as text and converted by parse_integer, which
+  // rejects "1e3", "10.0" and values beyond the integer's range by name.
+  std::string fields, gliders, n, playouts, depth, threads, batch, seed, stop_after_text;
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0;
-  long long seed = 0, stop_after = 0;
+  long long stop_after = 0;
   std::string out;
-  bool resume = false;
+  bool resume = false, dry_run = false;
   app.add_option("--preset", preset,
                  "paper (default; SPEC: 0.5 s decisions, depth 20, 10^4 playouts, bank 0 and "
                  "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
@@ -253,7 +258,6 @@ int main(int argc, char** argv) {
       app.add_option("--playouts", playouts, "MCTS playouts per decision (preset: 10000 / 1000)");
   auto* o_depth = app.add_option("--depth", depth, "MCTS depth in decisions (preset: 20 / 12)");
   bool segment_map = false;
-  int batch = 1;
   double wind_grid = 0;
   auto* o_map = app.add_option("--segment-map", segment_map,
                                "true: planned segments from the tabulated segment flow map "
@@ -275,7 +279,11 @@ int main(int argc, char** argv) {
   auto* o_out = app.add_option("--out", out, "output directory (default study_out)");
   app.add_flag("--resume", resume,
                "continue the run in --out: skip finished tasks, rerun missing or incomplete ones");
-  auto* o_stop = app.add_option("--stop-after", stop_after,
+  app.add_flag("--dry-run", dry_run,
+               "print the tasks, the CPU time projected from a short calibration flight of "
+               "each configuration on this machine, and the disk the outputs will take; then "
+               "exit without writing to --out");
+  auto* o_stop = app.add_option("--stop-after", stop_after_text,
                                 "exit with code 3 after finishing this many tasks (per process) "
                                 "while others remain: simulates an interruption (tests)");
 
@@ -283,6 +291,29 @@ int main(int argc, char** argv) {
     if (ranks.root())
       std::fprintf(stderr, "study: %s\n", text.c_str());
   };
+  // A config file is checked as text first: CLI11 would take a key given
+  // twice (the last wins) and read a malformed line as a strange value.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string path;
+    if (a == "--config" && i + 1 < argc)
+      path = argv[i + 1];
+    else if (a.rfind("--config=", 0) == 0)
+      path = a.substr(9);
+    if (path.empty())
+      continue;
+    std::ifstream f(path);
+    if (!f)
+      continue;  // CLI11 reports a missing file
+    std::ostringstream text;
+    text << f.rdbuf();
+    try {
+      detail::study::check_config_text(text.str(), path);
+    } catch (const soaring::invalid_argument& e) {
+      say(e.what());
+      return exit_config;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -328,10 +359,16 @@ int main(int argc, char** argv) {
       config.memory = parse_number_list(memory_list, "memory", false);
     if (o_kinds->count())
       config.kinds = parse_kind_list(kind_list);
+    using detail::study::parse_integer;
+    constexpr long long int_min = std::numeric_limits<int>::min();
+    constexpr long long int_max = std::numeric_limits<int>::max();
+    const auto integer = [&](const std::string& key, const std::string& text) {
+      return static_cast<int>(parse_integer(key, text, int_min, int_max));
+    };
     if (o_fields->count())
-      config.fields = fields;
+      config.fields = integer("fields", fields);
     if (o_gliders->count())
-      config.gliders = gliders;
+      config.gliders = integer("gliders", gliders);
     if (o_duration->count())
       config.duration = duration;
     if (o_t0->count())
@@ -339,35 +376,63 @@ int main(int argc, char** argv) {
     if (o_t1->count())
       config.t1 = t1;
     if (o_n->count())
-      config.n = n;
+      config.n = integer("n", n);
     if (o_sigma->count())
       config.sigma = sigma;
     if (o_playouts->count())
-      config.planner.playouts = playouts;
+      config.planner.playouts = integer("playouts", playouts);
     if (o_depth->count())
-      config.planner.depth = depth;
+      config.planner.depth = integer("depth", depth);
     if (o_map->count())
       config.planner.segment_map = segment_map;
     if (o_batch->count())
-      config.planner.batch = batch;
+      config.planner.batch = integer("batch", batch);
     if (o_grid->count())
       config.planner.wind_grid.spacing = wind_grid;
-    if (o_seed->count()) {
-      detail::require(seed >= 0, "seed", seed, "an integer >= 0");
-      config.seed = static_cast<std::uint64_t>(seed);
-    }
+    if (o_seed->count())
+      config.seed = static_cast<std::uint64_t>(
+          parse_integer("seed", seed, 0, std::numeric_limits<long long>::max()));
     if (o_record->count())
       config.flight.record_interval = record_interval;
     if (o_threads->count())
-      config.threads = threads;
+      config.threads = integer("threads", threads);
     if (o_out->count())
       config.out = out;
     if (o_stop->count())
-      detail::require(stop_after >= 1, "stop-after", stop_after, "an integer >= 1");
+      stop_after = parse_integer("stop-after", stop_after_text, 1,
+                                 std::numeric_limits<long long>::max());
     config.validate();
   } catch (const soaring::invalid_argument& e) {
     say(e.what());
     return exit_config;
+  }
+
+  if (dry_run) {  // nothing is written to --out
+    if (!ranks.root())
+      return 0;
+    const std::vector<StudyConfiguration> confs = configurations(config);
+    std::printf("study --dry-run: %zu tasks = %zu configurations x %d fields, %d gliders each, "
+                "%s s of flight; out = %s\n",
+                confs.size() * static_cast<std::size_t>(config.fields), confs.size(),
+                config.fields, config.gliders, detail::study::shortest(config.duration).c_str(),
+                config.out.string().c_str());
+    for (const StudyConfiguration& c : confs)
+      std::printf("  %s_f0 .. %s_f%d\n", c.id().c_str(), c.id().c_str(), config.fields - 1);
+    try {
+      const RunProjection p = project_run(config);
+      std::printf("calibration on this machine (CPU s per glider and second of flight):\n");
+      for (const auto& c : p.calibration)
+        std::printf("  %-16s %.4g\n", c.configuration.c_str(), c.cpu_per_glider_second);
+      std::printf("projected CPU time: %s (%.4g core-hours; an upper estimate: the field's cost "
+                  "is shared by more gliders in the real tasks)\n",
+                  clock_text(p.cpu_seconds).c_str(), p.cpu_seconds / 3600.0);
+      std::printf("projected disk: %s in %s\n", detail::study::bytes_text(p.disk_bytes).c_str(),
+                  task_dir(config).string().c_str());
+    } catch (const std::exception& e) {
+      say(std::string("the calibration failed: ") + e.what());
+      return exit_failure;
+    }
+    return 0;
   }
 
   // The output directory (rank 0 alone touches it before the work starts).

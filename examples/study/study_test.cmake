@@ -10,6 +10,8 @@
 #   -DMODE=mpi     also STUDY_MPI, MPIEXEC, NP_FLAG, MPI_PREFLAGS
 #       the same sweep on 1 process and on 2 MPI ranks: identical files; and
 #       a --stop-after 1 / --resume cycle under MPI.
+#   -DMODE=dry     the sweep ARGS with --dry-run: exit 0, the task list and
+#       the projections printed, nothing written to the output directory.
 #   -DMODE=bad     also BAD_ARGS, KEY
 #       a bad configuration exits with code 2, a one-line message naming KEY,
 #       and no task run. BAD_ARGS items "CONFIG=<line>" go to a --config file;
@@ -271,6 +273,19 @@ elseif(MODE STREQUAL "bad")
   run_log_ids("${WORK_DIR}/out" _ran)
   if(_done OR _ran)
     message(FATAL_ERROR "tasks ran despite the bad configuration: ${_done} ${_ran}")
+  endif()
+elseif(MODE STREQUAL "dry")
+  run(dry "${STUDY}" ${ARGS} --out "${WORK_DIR}/out" --dry-run)
+  expect_rc(dry 0)
+  foreach(_want IN ITEMS "16 tasks = 8 configurations x 2 fields" "tau16_partial_tm5_f0 .. tau16_partial_tm5_f1"
+                         "frozen_full_f0 .. frozen_full_f1" "projected CPU time" "projected disk")
+    string(FIND "${dry_out}" "${_want}" _at)
+    if(_at LESS 0)
+      message(FATAL_ERROR "--dry-run output lacks '${_want}':\n${dry_out}")
+    endif()
+  endforeach()
+  if(EXISTS "${WORK_DIR}/out")
+    message(FATAL_ERROR "--dry-run wrote ${WORK_DIR}/out")
   endif()
 else()
   message(FATAL_ERROR "study_test.cmake: unknown MODE '${MODE}'")

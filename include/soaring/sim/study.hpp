@@ -33,11 +33,13 @@
 // (the name of the command-line flag without "--" and of the config-file key).
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -47,7 +49,12 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
+
+#if __has_include(<unistd.h>)
+#include <unistd.h>
+#endif
 
 #include "soaring/core/errors.hpp"
 #include "soaring/core/random.hpp"
@@ -156,6 +163,28 @@ inline std::optional<double> parse_double(std::string_view s) {
   return v;
 }
 
+// The memory a run may plan to hold: half of this machine's physical memory
+// (POSIX sysconf), or 8 GiB where it cannot be asked.
+inline double memory_budget_bytes() noexcept {
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGE_SIZE)
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page > 0)
+    return 0.5 * static_cast<double>(pages) * static_cast<double>(page);
+#endif
+  return 8.0 * 1024.0 * 1024.0 * 1024.0;
+}
+
+inline std::string bytes_text(double b) {
+  char buf[48];
+  if (b >= 1e9)
+    std::snprintf(buf, sizeof buf, "%.3g GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.3g MB", b / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g kB", b / 1e3);
+  return buf;
+}
+
 inline std::string join(const std::vector<std::string>& v, std::string_view sep) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -164,6 +193,104 @@ inline std::string join(const std::vector<std::string>& v, std::string_view sep)
     s += v[i];
   }
   return s;
+}
+
+// The integer value of `key` written in decimal digits with an optional
+// sign ("1000", "-1"; not "1e3", "1000.0" or "10 00"), in [lo, hi]; throws
+// invalid_argument naming the key, the text and what is allowed.
+inline long long parse_integer(std::string_view key, std::string_view text, long long lo,
+                               long long hi) {
+  const std::string t = trim(text);
+  const std::string allowed = "an integer in [" + std::to_string(lo) + ", " +
+                              std::to_string(hi) +
+                              "] written in decimal digits (no exponent, no decimal point)";
+  long long v = 0;
+  const char* first = t.data();
+  const char* last = t.data() + t.size();
+  if (!t.empty() && t[0] == '+')
+    ++first;  // from_chars takes '-' only
+  const auto r = std::from_chars(first, last, v);
+  if (t.empty() || r.ec == std::errc::invalid_argument || r.ptr != last)
+    detail::throw_invalid(key, t.empty() ? std::string("\"\"") : t, allowed);
+  if (r.ec == std::errc::result_out_of_range || v < lo || v > hi)
+    detail::throw_invalid(key, t, allowed);
+  return v;
+}
+
+// Checks the text of a --config file before it is read (file: its name, for
+// the messages): every line is blank, a comment (# ...), or
+//   key = value    [# comment]
+// with a key of letters, digits, '-' and '_' and a value that is a number, a
+// word, a quoted string or a list [...] closed on the same line; no key is
+// given twice. Throws invalid_argument naming the key (or the line) and what
+// is wrong. What the keys mean is checked afterwards, key by key.
+inline void check_config_text(std::string_view text, const std::string& file) {
+  std::vector<std::pair<std::string, int>> seen;  // key, line
+  int number = 0;
+  for (const std::string& raw : split(text, '\n')) {
+    ++number;
+    const std::string where = file + " line " + std::to_string(number);
+    // Cut a comment: a '#' outside quotes.
+    std::string line;
+    char quote = 0;
+    for (const char ch : raw) {
+      if (quote != 0) {
+        if (ch == quote)
+          quote = 0;
+      } else if (ch == '"' || ch == '\'') {
+        quote = ch;
+      } else if (ch == '#') {
+        break;
+      }
+      line += ch;
+    }
+    line = trim(line);
+    if (line.empty())
+      continue;
+    const std::string shown = "'" + trim(raw) + "' (" + where + ")";
+    if (quote != 0)
+      detail::throw_invalid("config", shown, "a value whose quotes are closed on its line");
+    const auto eq = line.find('=');
+    if (line.front() == '[' || eq == std::string::npos)
+      detail::throw_invalid("config", shown,
+                            "'key = value' lines, comments (#) and blank lines (no sections)");
+    const std::string key = trim(std::string_view(line).substr(0, eq));
+    const std::string value = trim(std::string_view(line).substr(eq + 1));
+    const bool key_ok =
+        !key.empty() && std::all_of(key.begin(), key.end(), [](char ch) {
+          return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
+        });
+    if (!key_ok)
+      detail::throw_invalid("config", shown, "a key of letters, digits, '-' and '_' before '='");
+    if (value.empty())
+      detail::throw_invalid(key, "nothing (" + where + ")", "a value after '='");
+    if (value.front() == '[' || value.back() == ']') {
+      int depth = 0;
+      bool balanced = value.front() == '[' && value.back() == ']';
+      char q = 0;
+      for (std::size_t i = 0; i < value.size() && balanced; ++i) {
+        const char ch = value[i];
+        if (q != 0) {
+          if (ch == q) q = 0;
+        } else if (ch == '"' || ch == '\'') {
+          q = ch;
+        } else if (ch == '[') {
+          ++depth;
+        } else if (ch == ']') {
+          if (--depth < 0 || (depth == 0 && i + 1 != value.size())) balanced = false;
+        }
+      }
+      if (!balanced || depth != 0)
+        detail::throw_invalid(key, value + " (" + where + ")",
+                              "a list [a, b, ...] opened and closed on its line");
+    }
+    for (const auto& [k, at] : seen)
+      if (k == key)
+        detail::throw_invalid(key, "given twice (" + file + " lines " + std::to_string(at) +
+                                       " and " + std::to_string(number) + ")",
+                              "each key at most once in a config file");
+    seen.emplace_back(key, number);
+  }
 }
 
 // Writes `text` to path.partial and renames it into place (atomic within a
@@ -242,6 +369,17 @@ inline std::vector<GliderKind> parse_kind_list(std::span<const std::string> item
   return out;
 }
 
+// Per-glider result of one task (m/s).
+struct GliderResult {
+  int glider = 0;
+  double climb = 0.0;        // least-squares slope of z over [t0, t1]
+  double energy_gain = 0.0;  // the same for the energy height V^2 / 2g + z
+  double drag = 0.0;         // (component(t1) - component(t0)) / (t1 - t0)
+  double updraft = 0.0;
+  double gust = 0.0;
+  friend bool operator==(const GliderResult&, const GliderResult&) = default;
+};
+
 // Every setting of a study, SI units. Start from a preset (StudyConfig::preset)
 // and override keys; validate() before use.
 struct StudyConfig {
@@ -300,6 +438,28 @@ struct StudyConfig {
     SailplaneParams p = sailplane;
     static_cast<BankControlParams&>(p) = static_cast<const BankControlParams&>(glider);
     return p;
+  }
+
+  static constexpr double max_duration = 1e6;  // s of flight (2 x 10^6 decisions at 0.5 s)
+  static constexpr int max_fields = 1000000;
+
+  // Configurations of the sweep: per tau_c, one per kind (partial: one per memory).
+  [[nodiscard]] std::size_t configuration_count() const noexcept {
+    const std::size_t per_tau = kinds.size() + (has(GliderKind::partial) && !memory.empty()
+                                                    ? memory.size() - 1
+                                                    : 0);
+    return tau_c.size() * per_tau;
+  }
+  // Bytes of track rows a task holds while it runs (the flight's rows and
+  // the result's copy of them).
+  [[nodiscard]] double task_track_bytes() const noexcept {
+    const double rows = std::floor(duration / flight.record_interval + 1e-9) + 1.0;
+    return 2.0 * static_cast<double>(gliders) * rows * static_cast<double>(sizeof(FlightRow));
+  }
+  // Bytes of every glider's results, read back to build the summary.
+  [[nodiscard]] double result_bytes() const noexcept {
+    return static_cast<double>(configuration_count()) * fields * gliders *
+           static_cast<double>(sizeof(GliderResult));
   }
 
   // Partial-information memory M (samples) for t_m seconds.
@@ -361,7 +521,8 @@ struct StudyConfig {
         names.emplace_back(kind_name(g));
       require(unique(k), "kinds", "[" + detail::study::join(names, ", ") + "]", "distinct kinds");
     }
-    require(fields >= 1, "fields", fields, "an integer >= 1");
+    require(fields >= 1 && fields <= max_fields, "fields", fields,
+            "an integer in [1, " + std::to_string(max_fields) + "]");
     require(gliders >= 1 && gliders <= 100000, "gliders", gliders, "an integer in [1, 100000]");
     require(n >= 4 && n <= 512 && n % 2 == 0, "n", n, "an even integer in [4, 512]");
     require(std::isfinite(sigma) && sigma >= 0.0, "sigma", sigma, "a finite number >= 0 [m/s]");
@@ -379,10 +540,11 @@ struct StudyConfig {
       const double k = v / step;
       return std::abs(k - std::round(k)) < 1e-9 * std::max(1.0, std::abs(k));
     };
-    require(
-        std::isfinite(duration) && duration > 0.0 && multiple_of(duration, dt), "duration",
-        duration,
-        "seconds > 0, a multiple of the integration step " + detail::study::shortest(dt) + " s");
+    require(std::isfinite(duration) && duration > 0.0 && duration <= max_duration &&
+                multiple_of(duration, dt),
+            "duration", duration,
+            "seconds in (0, " + detail::study::shortest(max_duration) +
+                "], a multiple of the integration step " + detail::study::shortest(dt) + " s");
     const double ri = flight.record_interval;
     require(std::isfinite(ri) && ri > 0.0 && multiple_of(ri, dt) && ri <= duration,
             "record-interval", ri,
@@ -395,6 +557,23 @@ struct StudyConfig {
             "seconds in (t0 = " + detail::study::shortest(t0) +
                 ", duration = " + detail::study::shortest(duration) +
                 "], a multiple of record-interval = " + detail::study::shortest(ri));
+    // What a run holds in memory: a task's tracks while it runs, and every
+    // glider's results when the summary is built.
+    const double budget = detail::study::memory_budget_bytes();
+    require(task_track_bytes() <= budget, "gliders",
+            std::to_string(gliders) + " (x " +
+                detail::study::shortest(std::floor(duration / ri + 1e-9) + 1.0) +
+                " rows of duration / record-interval: " +
+                detail::study::bytes_text(task_track_bytes()) + " of tracks per task)",
+            "a task that fits in half this machine's memory (" +
+                detail::study::bytes_text(budget) +
+                "): fewer gliders, a shorter duration or a longer record-interval");
+    require(result_bytes() <= budget, "fields",
+            std::to_string(fields) + " (x " + std::to_string(gliders) + " gliders x " +
+                std::to_string(configuration_count()) + " configurations: " +
+                detail::study::bytes_text(result_bytes()) + " of per-glider results)",
+            "a run whose results fit in half this machine's memory (" +
+                detail::study::bytes_text(budget) + ")");
     require(dynamics == DynamicsKind::glider || dynamics == DynamicsKind::sailplane, "dynamics",
             static_cast<int>(dynamics), "glider or sailplane");
     require(std::isfinite(sailplane.zero_lift_drag) && sailplane.zero_lift_drag > 0.0,
@@ -470,17 +649,6 @@ struct Task {
       out.push_back({out.size(), conf, f});
   return out;
 }
-
-// Per-glider result of one task (m/s).
-struct GliderResult {
-  int glider = 0;
-  double climb = 0.0;        // least-squares slope of z over [t0, t1]
-  double energy_gain = 0.0;  // the same for the energy height V^2 / 2g + z
-  double drag = 0.0;         // (component(t1) - component(t0)) / (t1 - t0)
-  double updraft = 0.0;
-  double gust = 0.0;
-  friend bool operator==(const GliderResult&, const GliderResult&) = default;
-};
 
 struct TaskResult {
   Task task;
@@ -1080,6 +1248,83 @@ inline std::string write_results(const StudyConfig& c) {
   const std::string tables = markdown_tables(c, summary);
   detail::study::write_file_atomically(c.out / "tables.md", tables);
   return tables;
+}
+
+// What a run would take (the study program's --dry-run), from a short
+// calibration flight of every configuration of the first tau_c on this
+// machine: per configuration, min(gliders, 4) gliders fly
+// calibration_seconds (whole record intervals, at most the duration), and
+// their process CPU time (std::clock: all threads) per glider-second of
+// flight, times the gliders and the duration of every task, is the
+// projection. The field's own cost (its OU update, the full-information
+// predictor's lattice, shared by a task's gliders) is spread over the
+// calibration's few gliders, so the projection is an upper estimate for
+// tasks with more gliders. The disk is that of the calibration's own files
+// (written to a temporary directory, then removed), scaled by rows.
+struct RunProjection {
+  struct Calibration {
+    std::string configuration;      // id without tau_c, e.g. "partial_tm10"
+    double cpu_per_glider_second;   // CPU s per glider and second of flight
+  };
+  std::size_t tasks = 0;
+  std::vector<Calibration> calibration;
+  double cpu_seconds = 0.0;   // all tasks, on this machine
+  double disk_bytes = 0.0;    // task files, series included
+};
+
+[[nodiscard]] inline RunProjection project_run(const StudyConfig& config,
+                                               double calibration_seconds = 10.0) {
+  config.validate();
+  detail::require_positive(calibration_seconds, "project_run calibration_seconds");
+  StudyConfig cal = config;
+  const double ri = config.flight.record_interval;
+  cal.duration = std::min(config.duration, ri * std::ceil(calibration_seconds / ri - 1e-9));
+  cal.t0 = 0.0;
+  cal.t1 = cal.duration;
+  cal.gliders = std::min(config.gliders, 4);
+  cal.fields = 1;
+  cal.tau_c = {config.tau_c.front()};
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("soaring_dry_run_" + std::to_string(std::chrono::steady_clock::now()
+                                                            .time_since_epoch()
+                                                            .count()));
+  cal.out = tmp;
+  std::filesystem::create_directories(task_dir(cal));
+  RunProjection p;
+  const std::vector<Task> all = tasks(config);
+  p.tasks = all.size();
+  const double rows_full = std::floor(config.duration / ri + 1e-9) + 1.0;
+  const double rows_cal = std::floor(cal.duration / ri + 1e-9) + 1.0;
+  try {
+    for (const Task& t : tasks(cal)) {
+      const std::clock_t c0 = std::clock();
+      const TaskResult r = run_task(cal, t);
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      write_task(cal, r);
+      const double series = static_cast<double>(std::filesystem::file_size(series_file(cal, t)));
+      const double glider_file = static_cast<double>(std::filesystem::file_size(task_file(cal, t)));
+      const double rate = cpu / (cal.gliders * cal.duration);
+      std::string id = t.configuration.id();
+      id = id.substr(id.find('_') + 1);
+      p.calibration.push_back({id, rate});
+      // Every task of this kind (and memory): its gliders, its duration.
+      for (const Task& u : all) {
+        if (u.configuration.kind != t.configuration.kind ||
+            u.configuration.memory != t.configuration.memory)
+          continue;
+        p.cpu_seconds += rate * config.gliders * config.duration;
+        p.disk_bytes += (series * rows_full / rows_cal + glider_file) *
+                        (static_cast<double>(config.gliders) / cal.gliders);
+      }
+    }
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
+  return p;
 }
 
 }  // namespace soaring
