@@ -114,7 +114,12 @@ TEST_CASE("plans equal predict(t, x) at their times") {
   const auto points = test::random_points(64, 50.0, 5);
 
   // Non-tabulated kernel: a slice calls the kernel with the same lags and
-  // sums in the same order as predict(t, x): the same bits.
+  // sums in the same order as predict(t, x). That gives the same bits
+  // unless the compiler builds the two kernel loops differently: at -O3 in
+  // this file GCC 12 does, and one kernel value in a sum can differ by an
+  // ulp (measured: |dw| <= 1.4e-17 v_c, on winds of 1e-13..1e-4 v_c, in 589
+  // of 1280 points). The bound 1e-15 v_c is 70 times that worst difference
+  // and far below any wind that matters (1 cm/s is 1e-3 v_c).
   const auto se_plan = make_plan(se, times);
   REQUIRE(se_plan.size() == times.size());
   // Full information: a slice holds the time weights predict(t, x) computes.
@@ -128,7 +133,7 @@ TEST_CASE("plans equal predict(t, x) at their times") {
   int checked = 0;
   for (std::size_t k = 0; k < times.size(); ++k)
     for (const Vec3& x : points) {
-      CHECK(se_plan[k].predict(x) == se.predict(times[k], x));
+      CHECK(norm(se_plan[k].predict(x) - se.predict(times[k], x)) <= 1e-15);
       CHECK(full_plan[k].predict(x) == full.predict(times[k], x));
       CHECK(none_plan[k].predict(x) == Vec3{});
       CHECK(known_plan[k].predict(x) == thermal.velocity(x));
