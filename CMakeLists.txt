@@ -43,7 +43,7 @@ if(PROJECT_IS_TOP_LEVEL)
 endif()
 
 # ---------------------------------------------------------------------------
-# Dependencies (all Debian packages, see docs / DESIGN.md).
+# Dependencies (all Debian packages, installed by .ci/install-deps).
 # ---------------------------------------------------------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)   # Eigen3::Eigen
 find_package(Boost 1.74 REQUIRED)             # Boost::headers (Boost.Math)

@@ -1,4 +1,4 @@
-// Benchmarks of the full-information predictor (SPEC 5): FullInformation.
+// Benchmarks of the full-information predictor (docs/full_information.md): FullInformation.
 // Run: build/release/bench/soaring_bench --benchmark_filter=FullInfo
 //
 // Field: N = 64, tau_c = 32 s, sigma = 1 m/s; lattice oversample 2 (128^3

@@ -1,12 +1,12 @@
-// Benchmarks of the Gaussian-process predictor's hot paths (SPEC 5).
+// Benchmarks of the Gaussian-process predictor's hot paths (docs/gaussian_process.md).
 // Run: build/dev/bench/soaring_bench --benchmark_filter=Gp
 //
 // Kernels:
 //   Tabulated<KolmogorovKernel>  the planner's kernel (bicubic table, float
 //                                storage, N = 64, tau_c = 32 s, r <= 50 l_c,
 //                                t <= 30 t_c): two scalar sqrt + 16 FMAs per call;
-//   SquaredExponentialKernel     one glibc exp per call (~4.7 ns: 50 of them are
-//                                most of a prediction);
+//   SquaredExponentialKernel     one glibc exp per call (50 of them are most of
+//                                a prediction);
 //   RationalKernel (below)       a plain closed-form functor without
 //                                transcendentals: what the GP itself costs.
 // Samples lie on a glide path (ground speed 1, one sample per 0.5 t_c),
@@ -164,7 +164,7 @@ BENCHMARK(BM_GpBatchPredictTabulated)->Arg(256);
 
 // One observe() on a full window: the new kernel column (M kernel calls), the
 // rank-2 Woodbury update, the probe-residual guard and alpha = A^{-1} W
-// (plus ~10 ns of path generation). refactor_every = 2^30 isolates the slide;
+// (plus the path generation). refactor_every = 2^30 isolates the slide;
 // with the default R = 200 the amortised cost includes one LLT
 // refactorisation per 200 slides.
 template <class K>

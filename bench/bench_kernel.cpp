@@ -1,4 +1,4 @@
-// Benchmarks of the covariance kernels (SPEC 4): the tabulated lookup that
+// Benchmarks of the covariance kernels (docs/kernels.md): the tabulated lookup that
 // sits in the planner's inner loop, its fixed-lag 1-D slice, and the exact
 // evaluators it replaces.
 // Run: build/dev/bench/soaring_bench --benchmark_filter=Kernel

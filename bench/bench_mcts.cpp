@@ -1,6 +1,8 @@
-// Benchmarks of one planning decision (SPEC 6, issue targets: <= 50 ms, stretch
-// <= 10 ms per decision with the GP at M = 50, depth 20, 10^4 playouts, one
-// thread). Run:
+// Benchmarks of one planning decision (docs/planning.md): the wall time of one
+// decision at depth 20 with 10^4 playouts on one thread, with the GP at
+// M = 50, the full-information predictor and a zero-wind predictor (the
+// planner alone), by default and with the approximations; figures in
+// docs/benchmarks.md#planner. Run:
 //   OMP_NUM_THREADS=1 build/release/bench/soaring_bench --benchmark_filter=Mcts
 //
 // The GP holds 50 samples of the true N = 64 wind taken every 0.5 s along a

@@ -1,4 +1,6 @@
-// Benchmarks of the wind field's hot paths (issue: foundation and wind field).
+// Benchmarks of the wind field's hot paths (docs/wind.md): the off-lattice
+// mode sum (one point and batches), the exact OU update, the FFT lattice and
+// its interpolation, and the Jacobian (jets).
 // Run: build/dev/bench/soaring_bench --benchmark_filter=Wind
 // (BM_FourierWindJets: --benchmark_filter=Jet)
 // Thread count: set OMP_NUM_THREADS (1 for the single-thread figures).

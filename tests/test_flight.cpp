@@ -1,4 +1,4 @@
-// Flights: the runner of one field and many gliders (SPEC 2, 5, 7), the
+// Flights: the runner of one field and many gliders (docs/flight.md), the
 // thermal test of the full-information planner, energy accounting along the
 // true path and thread-count independence.
 
@@ -210,7 +210,7 @@ TEST_CASE("flight parameters and bad input are rejected with the parameter's nam
   CHECK(g.track(0).size() == 1);
 }
 
-TEST_CASE("initial states follow SPEC 2 (paper and reference)") {
+TEST_CASE("initial states follow the paper and reference presets") {
   const Glider glider;
   const double box = 50.0;
   for (std::uint64_t i = 0; i < 50; ++i) {
@@ -222,7 +222,7 @@ TEST_CASE("initial states follow SPEC 2 (paper and reference)") {
     CHECK(p.position.x < box);
     CHECK(p.position.z < box);
     const GliderState r = initial_state(glider, box, 3, i, InitialCondition::reference);
-    // Steady straight glide: airspeed 9.99 m/s, sink 0.6645 m/s (SPEC 2).
+    // Steady straight glide: airspeed 9.99 m/s, sink 0.6645 m/s (docs/model.md#check-values).
     CHECK(norm(r.velocity) == doctest::Approx(0.9989).epsilon(1e-4));
     CHECK(-r.velocity.z == doctest::Approx(0.06645).epsilon(1e-3));
     CHECK(std::abs(bank_level(r, glider.params())) <= 4);

@@ -1,4 +1,4 @@
-// The full-information predictor (SPEC section 5): FullInformation<Field, Decay>.
+// The full-information predictor (docs/full_information.md): FullInformation<Field, Decay>.
 //
 // Numerical oracles: the field's own direct mode sum (velocity()) at lead 0;
 // a naive per-mode decayed sum (full complex lattice, written independently

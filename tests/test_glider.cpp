@@ -1,4 +1,4 @@
-// Glider dynamics and energy accounting (SPEC section 2).
+// Glider dynamics and energy accounting (docs/dynamics.md).
 
 #include <doctest/doctest.h>
 
@@ -99,11 +99,11 @@ TEST_CASE("steady straight glide: 9.99 m/s airspeed, 0.6645 m/s sink") {
   CHECK(std::isinf(f.radius_m));
 }
 
-TEST_CASE("steady turns: sink, radius and circle time of SPEC 2") {
+TEST_CASE("steady turns: sink, radius and circle time of the check values") {
   struct Row {
     double bank, sink, radius, circle;
   };
-  // SPEC values are rounded: sink to 1e-3 m/s, radius to 1 m, circle time to 1 s
+  // The check values (docs/model.md#check-values) are rounded: sink to 1e-3 m/s, radius to 1 m, circle time to 1 s
   // (0.5 s for 8.5 s). Tolerances: sink 1e-3 m/s, radius 0.6 m, time 0.6 s.
   for (const Row r : {Row{10, 0.680, 57, 36}, Row{20, 0.729, 29, 18}, Row{30, 0.824, 20, 12},
                       Row{40, 0.989, 15, 8.5}}) {
@@ -165,7 +165,7 @@ TEST_CASE("energy identity: drag + updraft + gust = change of eps") {
   // 60 s in an unsteady wind of ~2 m/s with a bank that changes every 0.5 s:
   // the three components integrated by the same RK4 stages must add up to the
   // change of eps = V^2/2 + z to the integrator's accuracy (fourth order in
-  // dt); measured residual 3.2e-7 over eps changes of ~5, inside the 1e-6.
+  // dt); measured residual 3.2e-7 over eps changes of ~5, inside the bound of 1e-6.
   const Glider g;
   const WaveWind wind;
   const CounterRng rng(3, RngDomain::policy);

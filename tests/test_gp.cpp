@@ -1,4 +1,4 @@
-// The partial-information predictor (SPEC section 5): GaussianProcess.
+// The partial-information predictor (docs/gaussian_process.md): GaussianProcess.
 //
 // Numerical oracles: the O(M^2) bordering and Woodbury updates of A^{-1}
 // against a fresh Eigen LLT factorisation of an independently built A; exact
@@ -390,7 +390,7 @@ TEST_CASE("far from all samples the mean tends to 0 and the variance to the prio
 
 TEST_CASE("frozen FourierWind: the mean predicts the wind ahead, error grows with lead time") {
   // N = 32 frozen field, sigma = 1 m/s (0.1 v_c). The GP's prior is the
-  // field's own covariance (LatticeKernel, SPEC 4); 25 s of samples every
+  // field's own covariance (LatticeKernel, docs/kernels.md); 25 s of samples every
   // 0.5 s (M = 50) along random glide paths, then the wind s = 0.1, 1, 5 s
   // ahead on the current heading is predicted.
   WindParams wp;

@@ -1,4 +1,4 @@
-// Covariance kernels (SPEC section 4): KolmogorovKernel, LatticeKernel,
+// Covariance kernels (docs/kernels.md): KolmogorovKernel, LatticeKernel,
 // Tabulated<K>, SquaredExponentialKernel.
 
 #include <doctest/doctest.h>
@@ -29,7 +29,7 @@ WindParams wind_params(double tau_c = 32.0, int n = 64) {
   return p;
 }
 
-// Paper scales (SPEC 1): l_c = 10 m, t_c = 1 s.
+// Paper scales (docs/model.md#units-and-scales): l_c = 10 m, t_c = 1 s.
 constexpr double metres(double m) {
   return m / 10.0;
 }
@@ -63,7 +63,7 @@ static_assert(GridKernel<KolmogorovKernel> && GridKernel<LatticeKernel> &&
               !GridKernel<SquaredExponentialKernel>);
 static_assert(!Kernel<int> && !Kernel<FourierWind>);
 
-TEST_CASE("Kolmogorov kernel: normalisation and the SPEC 4 check values in r") {
+TEST_CASE("Kolmogorov kernel: normalisation and the published check values in r") {
   const KolmogorovKernel k(wind_params());
   CHECK(k(0.0, 0.0) == 1.0);  // closed form at t = 0 is exactly 1
   // The quadrature normalises with 2 / (3 C) computed separately: rounding only.
@@ -71,7 +71,7 @@ TEST_CASE("Kolmogorov kernel: normalisation and the SPEC 4 check values in r") {
   CHECK(k.kmin() == doctest::Approx(std::numbers::sqrt3 * std::numbers::pi / 50.0));
   CHECK(k.kmax() == doctest::Approx(64.0 * k.kmin()));
   CHECK(k.variance() == doctest::Approx(0.01));  // (1 m/s / v_c)^2
-  // SPEC 4 prints four decimals: the exact values are within half a unit of
+  // The published values have four decimals: the exact values are within half a unit of
   // the last printed digit (5e-5), far inside the 1e-3 the check asks for.
   const std::pair<double, double> spec[] = {
       {10.0, 0.8715}, {25.0, 0.7133}, {50.0, 0.5215}, {100.0, 0.2625}, {200.0, 0.0108}};
@@ -81,8 +81,8 @@ TEST_CASE("Kolmogorov kernel: normalisation and the SPEC 4 check values in r") {
     MESSAGE("K(" << r_m << " m, 0) = " << v);
     CHECK(std::abs(v - value) < 5e-5);
   }
-  // K = 1/2 at 53.3 m (SPEC 4); the root is 53.316 m, the spec's figure is
-  // rounded to 0.1 m and the brief allows 0.5 m.
+  // K = 1/2 at 53.3 m (docs/model.md#check-values); the root is 53.316 m, the
+  // published figure is rounded to 0.1 m; 0.5 m is allowed for it.
   const double half = half_point_m([&](double r) { return k(r, 0.0); }, 40.0, 70.0);
   MESSAGE("continuum K(r, 0) = 1/2 at r = " << half << " m");
   CHECK(std::abs(half - 53.3) < 0.5);
@@ -118,7 +118,7 @@ TEST_CASE("Kolmogorov kernel: quadrature against 30-digit reference values") {
 }
 
 TEST_CASE("Kolmogorov kernel: K(0, t) closed form, check values, limits, monotonic") {
-  // SPEC 4 prints four decimals; the exact values are 0.69397738, 0.82306589,
+  // The published values have four decimals; the exact values are 0.69397738, 0.82306589,
   // 0.90388167, 0.94974876, within 5e-5 of the printed ones (so 1e-4 holds).
   const std::pair<double, double> spec[] = {
       {16.0, 0.6940}, {32.0, 0.8231}, {64.0, 0.9039}, {128.0, 0.9497}};
@@ -131,7 +131,7 @@ TEST_CASE("Kolmogorov kernel: K(0, t) closed form, check values, limits, monoton
     CHECK(k(0.0, 10.0) == v);
 
     // Closed form against the quadrature over t in [0, 500 s]: both are
-    // accurate to ~1e-15, the brief asks for 1e-10.
+    // accurate to ~1e-15; 1e-10 is required.
     double worst = 0.0, previous = 2.0;
     for (double t = 0.0; t <= 500.0; t += 0.5) {
       const double closed = k.time_decay(t);
@@ -174,7 +174,7 @@ TEST_CASE("Kolmogorov kernel: K(0, t) closed form, check values, limits, monoton
 TEST_CASE("Kolmogorov kernel: quadrature and the fixed spectral rule agree everywhere") {
   // Two different quadratures (adaptive Gauss-Kronrod split at the sinc zeros;
   // fixed 10-point Gauss-Legendre panels) over r up to the box (500 m) and t
-  // up to 300 s. Each is accurate to ~1e-15; the brief asks for ~1e-12.
+  // up to 300 s. Each is accurate to ~1e-15; ~1e-12 is required.
   for (double tau_c : {16.0, 128.0, WindParams::frozen}) {
     CAPTURE(tau_c);
     const KolmogorovKernel k(wind_params(tau_c));
@@ -240,7 +240,7 @@ TEST_CASE("Lattice kernel: normalisation and the direct sum over the lattice") {
   CHECK(frozen(2.0, 100.0) == frozen(2.0, 0.0));
 }
 
-TEST_CASE("Lattice kernel differs from the continuum kernel as SPEC 4 states") {
+TEST_CASE("Lattice kernel differs from the continuum kernel as published") {
   const KolmogorovKernel cont(wind_params(WindParams::frozen));
   const LatticeKernel lat(wind_params(WindParams::frozen));
   CHECK(lat.shells() == 1783);  // distinct |n|^2 on the N = 64 lattice without Nyquist planes
@@ -261,14 +261,14 @@ TEST_CASE("Lattice kernel differs from the continuum kernel as SPEC 4 states") {
   // "The lattice field is more correlated": above the continuum kernel over
   // the whole range where the kernel matters (they cross at 254 m).
   CHECK(lattice_above);
-  // SPEC 4: "differs by up to 0.05". Both kernels are computed to ~1e-13, so
-  // the window only allows for the spec's rounding (0.0536 rounds to 0.05)
+  // Published: "differs by up to 0.05". Both kernels are computed to ~1e-13, so
+  // the window only allows for the published rounding (0.0536 rounds to 0.05)
   // and the 1 m sampling of r (the peak is flat: 1 m moves it by < 1e-5).
   CHECK(worst > 0.050);
   CHECK(worst < 0.056);
   CHECK(where > 70.0);
   CHECK(where < 95.0);
-  // SPEC 4: "K = 1/2 at 62 m" (61.83 m exactly): 62 rounded to the metre.
+  // Published: "K = 1/2 at 62 m" (61.83 m exactly): 62 rounded to the metre.
   CHECK(std::abs(half - 62.0) < 0.5);
   // The time decay of the lattice field: its shells decay with their own tau_q.
   const LatticeKernel lat16(wind_params(16.0));

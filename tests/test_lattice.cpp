@@ -1,4 +1,4 @@
-// The FFT lattice (SPEC section 3): lattice values equal the direct mode sum;
+// The FFT lattice (docs/wind.md): lattice values equal the direct mode sum;
 // interpolation errors on the lattice are measured against the direct sum.
 
 #include <doctest/doctest.h>

@@ -1,4 +1,4 @@
-// The planner: Mcts (UCT over bank moves, SPEC 6), its parameters and its
+// The planner: Mcts (UCT over bank moves, docs/planning.md), its parameters and its
 // planning integration.
 
 #include <doctest/doctest.h>
@@ -61,7 +61,7 @@ TEST_CASE("bad planner parameters are rejected with the parameter's name") {
 }
 
 TEST_CASE("with a zero-wind predictor MCTS flies straight") {
-  // In still air any bank costs energy (the sink grows with the bank, SPEC 2),
+  // In still air any bank costs energy (the sink grows with the bank, docs/dynamics.md),
   // so the best path holds the wings level; from a 30 deg bank it rolls out.
   const Glider glider;
   MctsParams p;

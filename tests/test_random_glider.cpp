@@ -1,5 +1,5 @@
 // The random glider: bank moves, RandomPolicy, NoInformation, and the
-// climb-rate statistic (SPEC 2, 5 and 7).
+// climb-rate statistic (docs/dynamics.md#the-random-glider).
 
 #include <doctest/doctest.h>
 
@@ -70,7 +70,7 @@ TEST_CASE("the random policy's bank walk is uniform over the nine levels") {
 }
 
 TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
-  // SPEC 2: the bank random walk's uniform distribution over the levels sinks
+  // docs/model.md#check-values: the bank random walk's uniform distribution over the levels sinks
   // about 0.80 m/s. 100 gliders x 500 s, climb rate from 200 to 500 s; the
   // spread between gliders is ~0.04 m/s, so the mean's SE is ~0.004 m/s.
   const GliderParams params;
@@ -82,7 +82,7 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
     const RandomPolicy policy(glider, 17, g);
     const CounterRng init(17, RngDomain::glider_initial);
     const double heading = 2.0 * std::numbers::pi * init.uniform(g);
-    GliderState s;  // SPEC 2: horizontal 10 m/s, uniform heading, bank 0
+    GliderState s;  // paper start: horizontal 10 m/s, uniform heading, bank 0
     s.velocity = {std::cos(heading), std::sin(heading), 0.0};
     std::vector<double> t, z;
     double time = 0.0;

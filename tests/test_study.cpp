@@ -1,4 +1,4 @@
-// The study driver's library part (sim/study.hpp, SPEC 7): configuration
+// The study driver's library part (sim/study.hpp, docs/reproducing.md): configuration
 // checks, tasks and seeds, the climb-rate and efficiency statistics, the
 // summary files and tables, and the resume logic. The program-level tests
 // (an interrupted and resumed sweep, MPI, bad command lines) are in

@@ -1,4 +1,4 @@
-// The kinematic turbulence model (SPEC section 3): FourierWind.
+// The kinematic turbulence model (docs/wind.md): FourierWind.
 
 #include <doctest/doctest.h>
 

@@ -267,7 +267,7 @@ TEST_CASE("UniformWind jets have zero gradient; WindJet::along is (u . grad) w")
 }
 
 TEST_CASE("the divergence is not zero: its box RMS is sqrt(sum_n |k_n . c_n|^2)") {
-  // The model's components are independent scalar fields (SPEC 3), not a
+  // The model's components are independent scalar fields (docs/wind.md), not a
   // solenoidal field, so div w = sum_a d w_a / d x_a does not vanish. On the N^3
   // lattice points the grid mean of div^2 equals sum_n |k_n . c_n|^2 over the
   // full lattice exactly (discrete Parseval: div^2 has wavenumbers |n_a| <= N - 2

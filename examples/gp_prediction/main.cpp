@@ -1,4 +1,4 @@
-// Gaussian-process wind prediction (SPEC 5; the study's reconstruction and
+// Gaussian-process wind prediction (docs/model.md#the-predictors; the study's reconstruction and
 // prediction-error figures).
 //
 // Part 1 (slice): w_z on a 128 x 128 xz-slice of a frozen N = 64 field, and its
@@ -12,7 +12,7 @@
 // lead_errors.csv (one row per glider, kernel and lead time).
 //
 // Random flight here is kinematic: 10 m/s airspeed, turn rate g tan(mu) / V,
-// sink rate 0.6645 m/s / cos(mu)^1.5 (the steady values of SPEC 2), the bank
+// sink rate 0.6645 m/s / cos(mu)^1.5 (the steady values of docs/dynamics.md), the bank
 // mu a random walk over the nine levels -40..40 deg changed every 0.5 s. The
 // wind is sampled by the glider but does not move it (it only enters the
 // prediction problem, which is what this figure is about).

@@ -1,4 +1,4 @@
-// The covariance kernel against the simulated wind (SPEC 4, the study's
+// The covariance kernel against the simulated wind (docs/kernels.md, the study's
 // kernel figure). Writes three CSVs into --output:
 //
 //   kernel_map.csv        K(r, t) on a grid, continuum and lattice kernels (tau_c = --tau-c)

@@ -46,7 +46,7 @@ def plot_map(rows, out):
     ax.set_xlabel(r"separation $r$ [m]")
     ax.set_ylabel(r"time lag $t$ [s]")
     ax.set_title(r"Kolmogorov kernel $K(r,t)$, $\tau_c$ = %g s" % tau
-                 + "\nwhite: continuum (SPEC 4), dashed black: lattice field's own",
+                 + "\nwhite: continuum (the paper's), dashed black: lattice field's own",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=130)

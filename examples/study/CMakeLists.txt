@@ -1,4 +1,4 @@
-# The study driver (SPEC 7, docs: the header of main.cpp and --help).
+# The study driver (docs/reproducing.md, the header of main.cpp and --help).
 #   study      one process (OpenMP over the gliders of a task); always built;
 #   study_mpi  the same source under MPI (tasks spread over the ranks with
 #              dynamic load balancing); built when MPI is found.

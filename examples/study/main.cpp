@@ -1,4 +1,4 @@
-// study: the experiment of the study (SPEC 7), one configuration or a sweep.
+// study: the experiment of the study (docs/model.md#the-experiment), one configuration or a sweep.
 //
 // A sweep is tau_c list x (random, partial information x memory list, full
 // information), each configuration flown in F independent fields with G
@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
   Ranks ranks(argc, argv);
 
   CLI::App app{
-      "study: the experiment of the soaring study (SPEC 7), one configuration or a sweep.\n"
+      "study: the experiment of the soaring study (docs/model.md#the-experiment), one configuration or a sweep.\n"
       "Tasks (configuration, field) are written to <out>/tasks/ as they finish; the summary\n"
       "(<out>/summary.csv, <out>/gliders.csv) and the climb-rate and efficiency tables\n"
       "(stdout and <out>/tables.md) are built at the end. Every key is also a config-file key\n"
@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
   std::string out;
   bool resume = false;
   app.add_option("--preset", preset,
-                 "paper (default; SPEC: 0.5 s decisions, depth 20, 10^4 playouts, bank 0 and "
+                 "paper (default; the published text: 0.5 s decisions, depth 20, 10^4 playouts, bank 0 and "
                  "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
                  "decisions, depth 12, 1000 playouts, random bank and steady-glide start, "
                  "l_c = 10 m, g = 9.80665 m/s^2); both sigma = 1 m/s");

@@ -1,7 +1,7 @@
 // Trajectory: one partial-information glider in a frozen field, its path
 // with the wind it met, and the tree of MCTS paths it considered at one
-// decision (SPEC 7: "a trajectory with the MCTS paths considered at one
-// decision"). Writes two CSVs; examples/plots/trajectory.py draws them
+// decision (a figure of the study: the trajectory with the MCTS paths
+// considered at one decision). Writes two CSVs; examples/plots/trajectory.py draws them
 // (docs/figures/trajectory.png).
 //
 //   trajectory [--out trajectory_out] [--time 60] [--tree-at 30] [--memory 40]

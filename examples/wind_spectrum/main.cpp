@@ -1,4 +1,4 @@
-// Shell energy spectrum of the kinematic turbulence (SPEC 3, study figure 1):
+// Shell energy spectrum of the kinematic turbulence (docs/wind.md, study figure 1):
 // E(k) at t = 0 and after `--time` seconds of Ornstein-Uhlenbeck evolution,
 // for several mode counts N. Writes a CSV (one row per shell); render it with
 //   python3 examples/plots/energy_spectrum.py <csv> docs/figures/energy_spectrum.png

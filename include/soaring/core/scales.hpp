@@ -1,5 +1,5 @@
 #pragma once
-// Units (SPEC section 1).
+// Units (docs/model.md#units-and-scales).
 //
 // The core works non-dimensionally with a velocity scale v_c, a time scale t_c
 // and a length scale l_c = v_c t_c; gravity is g = v_c / t_c, so that the

@@ -1,5 +1,5 @@
 #pragma once
-// The Kernel concept (SPEC section 4, docs/concepts.md): the glider's prior
+// The Kernel concept (docs/kernels.md, docs/concepts.md): the glider's prior
 // covariance of one wind component between two space-time points.
 //
 // Required expressions, for `const K k` and doubles r, t (non-dimensional):
@@ -13,7 +13,7 @@
 //
 // The kernel stays normalised; the covariance is k.variance() * k(r, t). The
 // predictor's mean does not depend on the variance, its predictive variance
-// does (SPEC 4).
+// does (docs/model.md#the-covariance-kernel).
 //
 // Optional (GridKernel): kernels that can fill a whole (r, t) grid much
 // faster than point by point (the spectral kernels: one sine per (r, mode),

@@ -1,5 +1,5 @@
 #pragma once
-// Covariance kernels (SPEC section 4): the Kernel concept, the paper's
+// Covariance kernels (docs/kernels.md): the Kernel concept, the paper's
 // continuum Kolmogorov kernel, the lattice field's own covariance, the
 // tabulated kernel with a measured error bound, and a squared-exponential
 // kernel for tests. See docs/kernels.md.

@@ -1,5 +1,5 @@
 #pragma once
-// The continuum Kolmogorov covariance kernel of the paper (SPEC section 4).
+// The continuum Kolmogorov covariance kernel of the paper (docs/kernels.md).
 //
 //   K(r, t) = (2 / (3 C)) int_{k_min}^{k_max} k^(-5/3) sinc(k r) exp(-|t| / tau(k)) dk
 //   C = k_min^(-2/3) - k_max^(-2/3),  k_min = sqrt(3) pi / B,  k_max = sqrt(3) pi N / B
@@ -250,7 +250,7 @@ class KolmogorovKernel {
     return norm_ * sum;
   }
 
-  // K(0, t) in closed form (SPEC 4): with s = tau(k), k^(-5/3) dk is
+  // K(0, t) in closed form (docs/model.md#the-covariance-kernel): with s = tau(k), k^(-5/3) dk is
   // proportional to ds, so K(0, t) is the mean of exp(-|t|/s) for s uniform on
   // [s2, s1] = [tau(k_max), tau(k_min)]:
   //   K(0, t) = |t| / (s1 - s2) (Gamma(-1, |t|/s1) - Gamma(-1, |t|/s2)).

@@ -1,5 +1,5 @@
 #pragma once
-// The simulated lattice field's own covariance (SPEC section 4): the better
+// The simulated lattice field's own covariance (docs/kernels.md): the better
 // prior for gliders flying in FourierWind.
 //
 // For separation vector r and lag t, E[w_i(x, t) w_i(x + r, 0)] =

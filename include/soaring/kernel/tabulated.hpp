@@ -1,8 +1,7 @@
 #pragma once
 // A kernel tabulated on a stretched (r, t) grid with bicubic interpolation
-// and a measured error bound (SPEC section 4: "tabulate K on a grid in (r, t)
-// with interpolation whose maximum error is measured and reported, and keep
-// the quadrature as the reference").
+// and a measured error bound (docs/kernels.md): the planner's fast lookup, with the exact kernel
+// kept as the reference the table is checked against.
 //
 // Grid: nodes r_i = r_max (i / n_r)^2, t_j = t_max (j / n_t)^2, i.e. uniform
 // in u = sqrt(r / r_max), v = sqrt(t / t_max). The map resolves small r and t
@@ -243,7 +242,7 @@ class Tabulated {
   // Lookup inside the table: two square roots, one cell of 16 coefficients,
   // R_m = sum_n c_mn b^n for the four m at once (the cell stores the columns
   // n contiguously), then sum_m R_m a^m. With AVX2 the columns are vector
-  // registers (GCC/Clang vector extensions): ~2x faster than scalar code.
+  // registers (GCC/Clang vector extensions) instead of four scalar sums.
   [[nodiscard]] double interpolate(double r, double t) const noexcept {
     const double u = std::sqrt(r * r_scale_);
     const double v = std::sqrt(t * t_scale_);

@@ -1,5 +1,5 @@
 #pragma once
-// The Predictor concept (SPEC section 5, docs/concepts.md): what a glider
+// The Predictor concept (docs/model.md#the-predictors, docs/concepts.md): what a glider
 // believes about the wind it has not measured.
 //
 // Required expressions, for `P p`, `const P cp`, double t and Vec3 x, w (all

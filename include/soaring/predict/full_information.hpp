@@ -1,5 +1,5 @@
 #pragma once
-// Full-information predictor (SPEC section 5): the glider knows the whole
+// Full-information predictor (docs/full_information.md): the glider knows the whole
 // current field w(., t0) and predicts w(x, t0 + s) for leads 0 <= s <= H.
 //
 // Two decays (tags):
@@ -8,7 +8,7 @@
 //                with the exact conditional variance per component
 //                  sum_n P_n (1 - e^(-2 s / tau_n))   (sum over the full lattice);
 //   ScalarDecay  the paper's w(x, t0 + s) = K(0, s) w(x, t0), K(0, s) the
-//                closed form KolmogorovKernel::time_decay(s) (SPEC 4), with
+//                closed form KolmogorovKernel::time_decay(s) (docs/kernels.md), with
 //                variance sigma^2 (1 - K(0, s)^2).
 // Both variances are 0 at s = 0 and tend to sigma^2 for s >> tau; v_c^2.
 //
@@ -34,8 +34,8 @@
 //   direct   exact values: the direct mode sum of a copy of the field
 //            (FourierWind::velocity), its modes scaled by e^(-s / tau_n)
 //            with scale_modes (ModeDecay) or the result by K(0, s)
-//            (ScalarDecay). Slow (~0.15 ms per point at N = 64, plus a copy
-//            of the modes per time for ModeDecay): for reference and tests.
+//            (ScalarDecay). Slow (a full mode sum per point, plus a copy of the
+//            modes per time for ModeDecay): for reference and tests.
 //
 // Measured (docs/full_information.md): tricubic on 128^3 (N = 64,
 // oversample 2) 0.9% RMS error relative to the field's RMS; Lagrange in s
@@ -115,7 +115,7 @@ enum class LatticeFft {
   planes_double,
 };
 
-// Runtime parameters of FullInformation (SI; SPEC 5).
+// Runtime parameters of FullInformation (SI; docs/full_information.md).
 struct FullInformationParams {
   // Most time nodes of the lattice path (bounds memory: J x 3 floats per point).
   static constexpr int max_nodes = 64;
@@ -125,7 +125,7 @@ struct FullInformationParams {
   // Transforms of the lattice path.
   LatticeFft lattice_fft = LatticeFft::paired_float;
   // Lattice points per mode and axis: the grid is (oversample N)^3. 1..4.
-  // 2 is needed for ~1% error (1: 8% tricubic, SPEC 5).
+  // 2 is needed for ~1% error (1: 8% tricubic, docs/full_information.md).
   int oversample = 2;
   // Spatial interpolation of the lattice (tricubic: 0.9% at oversample 2,
   // trilinear: 3.7%).

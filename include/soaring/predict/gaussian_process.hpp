@@ -1,9 +1,9 @@
 #pragma once
-// Partial-information predictor (SPEC section 5): Gaussian-process regression
+// Partial-information predictor (docs/gaussian_process.md): Gaussian-process regression
 // on a sliding window of the glider's last M wind measurements.
 //
 // Model. Each wind component is an independent zero-mean Gaussian process
-// with covariance sigma^2 K(r, t) (SPEC 4; K(0,0) = 1, sigma^2 = variance()).
+// with covariance sigma^2 K(r, t) (docs/kernels.md; K(0,0) = 1, sigma^2 = variance()).
 // With samples (t_i, x_i, w_i), i < n <= M, and
 //   A_ij = K(|x_i - x_j|, |t_i - t_j|) + nugget delta_ij,
 // the posterior mean at (t*, x*) is k*^T A^{-1} W (W: n x 3, one matrix shared
@@ -34,12 +34,12 @@
 // Positions are unwrapped: no periodic images of the box are added. The
 // window spans at most M * 0.5 s of flight (~250 m at M = 50) inside a 500 m
 // box, so the nearest image of any sample is >= 250 m from a query near the
-// glider, where K(r, 0) < 0.011 (SPEC 4: K = 0.0108 at 200 m) - below the
+// glider, where K(r, 0) < 0.011 (K = 0.0108 at 200 m, docs/kernels.md) - below the
 // kernel's own model error. Feed the positions the glider actually flew (not
 // reduced modulo the box).
 //
 // Units: everything is non-dimensional (times in t_c, positions in l_c, winds
-// in v_c; SPEC 1), matching the kernel's arguments.
+// in v_c; docs/model.md#units-and-scales), matching the kernel's arguments.
 //
 // Thread safety and allocation: const member functions touch no mutable
 // state, so any number of threads may call predict()/variance() at once
@@ -182,7 +182,7 @@ struct gp_slice_type<K> {
 
 }  // namespace detail
 
-// Runtime parameters of GaussianProcess (non-dimensional; SPEC 5).
+// Runtime parameters of GaussianProcess (non-dimensional; docs/gaussian_process.md).
 struct GpParams {
   // Largest window the predictor accepts: bounds the stack scratch of
   // variance() (8 * max_memory bytes) and the 3 M^2 doubles of storage
@@ -203,8 +203,8 @@ struct GpParams {
   double nugget = 1e-6;
   // R: A^{-1} is recomputed from scratch (LLT) after every R updates, so the
   // rounding of the O(M^2) updates cannot accumulate without bound. At
-  // M = 50 one LLT inverse costs ~5 Woodbury slides (~30 us vs ~6 us,
-  // docs/gaussian_process.md), so R = 200 adds ~2.5%.
+  // M = 50 one LLT inverse costs about as much as five Woodbury slides
+  // (docs/benchmarks.md), so R = 200 adds a few percent to the updates.
   // 1 <= R (use a huge R to disable periodic refactorisation).
   int refactor_every = 200;
   // Conditioning threshold of the update pivots: the Woodbury update is
@@ -261,7 +261,7 @@ class GaussianProcess {
                     sigma2_, "a finite number > 0");
     k00_ = static_cast<double>(kernel_(0.0, 0.0));
     // The mean does not care about the normalisation, but variance() and the
-    // meaning of the nugget do (SPEC 4: K(0,0) = 1).
+    // meaning of the nugget do (a normalised kernel: K(0,0) = 1).
     detail::require(std::abs(k00_ - 1.0) <= 1e-6, "GaussianProcess kernel(0, 0)", k00_,
                     "1 within 1e-6 (a normalised correlation)");
     diag_ = k00_ + params_.nugget;

@@ -1,5 +1,5 @@
 #pragma once
-// Climb-rate statistics (SPEC 7).
+// Climb-rate statistics (docs/model.md#the-experiment).
 
 #include <cmath>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// The study's experiment (SPEC 7): a sweep over the flow's correlation time
+// The study's experiment (docs/reproducing.md): a sweep over the flow's correlation time
 // tau_c, the glider kind (random, full information, partial information)
 // and the partial-information glider's memory t_m, in F independent fields
 // with G gliders each.
@@ -271,7 +271,7 @@ struct StudyConfig {
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
 
-  // paper: SPEC as printed (0.5 s decisions, depth 20, 10^4 playouts, the
+  // paper: the published text (0.5 s decisions, depth 20, 10^4 playouts, the
   // paper's initial state, g = 10 m/s^2), sigma 1 m/s per component (the
   // printed "0.5 m/s" is sigma = 0.5). reference: the authors' code (1 s
   // decisions, depth 12, 1000 playouts, bank uniform over the levels and

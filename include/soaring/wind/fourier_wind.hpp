@@ -1,5 +1,5 @@
 #pragma once
-// Kinematic turbulence from Fourier modes (SPEC section 3).
+// Kinematic turbulence from Fourier modes (docs/wind.md).
 //
 // Each velocity component is an independent real scalar field
 //   w_i(x, t) = sum_n c_{i,n}(t) exp(i k_n . x),  k_n = 2 pi n / B,
@@ -350,7 +350,7 @@ class FourierWind {
       const std::size_t tiles = (pn + tile - 1) / tile;
       partial.assign(static_cast<std::size_t>(slices) * pn * 3, 0.0);
       compute_phases(points.subspan(p0, pn), tiles, ph);
-      // Fork only when the work (~0.5 ns per mode and point) dwarfs the
+      // Fork only when the work (mode-point products) dwarfs the
       // fork-join cost: a single N = 64 point (129k modes) stays serial.
       const bool fork = parallel_ok() && pn * lattice_.size() >= parallel_min_work;
       (void)fork;  // unused without OpenMP

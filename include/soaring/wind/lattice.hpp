@@ -410,10 +410,11 @@ inline std::shared_ptr<const FftwPlan> z_pass_plan(int m) {
 // lines of the padded input: load() fills a compact [x][ny][nz] half
 // spectrum (only the N - 1 live rows ny and N / 2 planes nz are stored) and
 // transforms it along x in place; plane(i) copies plane x = i into a padded
-// [y][z] half spectrum and finishes the transform there. For M = 128 (N = 64)
-// this is ~7 ms per component instead of ~16 ms for the full 3-D plan
-// (FFTW_ESTIMATE plans, chosen deterministically, so results are
-// reproducible from run to run). Values equal LatticeTransform's to rounding
+// [y][z] half spectrum and finishes the transform there. With oversampling
+// most lines of the padded input are zero, so skipping them saves most of
+// the x- and y-pass work of the full 3-D plan (docs/benchmarks.md). Plans are
+// FFTW_ESTIMATE, chosen deterministically, so results are reproducible from
+// run to run. Values equal LatticeTransform's to rounding
 // (tests/test_full_information.cpp).
 //
 // Threads: load() of different (source, component) pairs and plane() calls

@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the kinematic turbulence model (SPEC section 3), in SI units.
+// Parameters of the kinematic turbulence model (docs/wind.md), in SI units.
 
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@ namespace soaring {
 
 struct WindParams {
   // Fourier modes per axis: the lattice holds wavevectors n in [-N/2+1, N/2-1]^3
-  // (the Nyquist planes |n_i| = N/2 are dropped, SPEC 3). Even, 4 <= N <= 512.
+  // (the Nyquist planes |n_i| = N/2 are dropped, docs/wind.md). Even, 4 <= N <= 512.
   int n = 64;
   // Edge of the periodic box B [m].
   double box_size = 500.0;
@@ -25,7 +25,7 @@ struct WindParams {
   double tau_c = 32.0;
   // Seed of the field's random streams (initial draw and OU noise).
   std::uint64_t seed = 0;
-  // Unit system used to non-dimensionalise (SPEC 1).
+  // Unit system used to non-dimensionalise (docs/model.md#units-and-scales).
   Scales scales = Scales::paper();
 
   static constexpr double frozen = std::numeric_limits<double>::infinity();

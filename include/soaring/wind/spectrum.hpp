@@ -1,5 +1,5 @@
 #pragma once
-// The Fourier-mode lattice and its Kolmogorov spectrum (SPEC section 3).
+// The Fourier-mode lattice and its Kolmogorov spectrum (docs/wind.md).
 //
 // Storage layout (half spectrum, Hermitian symmetry c_{-n} = conj(c_n) stored
 // once): wavevectors n = (nx, ny, nz) with nx, ny in [-K, K], nz in [0, K],
