@@ -51,3 +51,13 @@ foreach(_mode IN ITEMS find_package add_subdirectory)
     TIMEOUT 300
     RUN_SERIAL TRUE)
 endforeach()
+
+# ---------------------------------------------------------------------------
+# Self-containedness of the sources and docs: no citation of documents that
+# are not in the repository, and every relative Markdown link resolves
+# (tests/check_docs.cmake).
+# ---------------------------------------------------------------------------
+add_test(NAME docs.self_contained
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake")
+set_tests_properties(docs.self_contained PROPERTIES LABELS docs)

@@ -279,6 +279,35 @@ TEST_CASE("Lattice kernel differs from the continuum kernel as published") {
   CHECK(lat16.time_decay(10.0) > cont16.time_decay(10.0));
 }
 
+TEST_CASE("the lowest shell holds 28% of the variance; the Nyquist planes 0.08%") {
+  // Published figures (docs/model.md#check-values), rounded to 1% and 0.01%:
+  // the tolerances are half a unit of the last printed digit.
+  // The lattice kernel's shell weights are 2 m_q P_q / sigma^2, summing to 1,
+  // so the first (q = |n|^2 = 1, six modes) is that shell's share.
+  const LatticeKernel lat(wind_params(WindParams::frozen));
+  const SpectralSum& shells = lat.spectral_sum();
+  const double lowest = shells.weights()[0] / shells.total_weight();
+  MESSAGE("lowest shell: " << 100.0 * lowest << "% of the variance");
+  CHECK(std::abs(lowest - 0.28) < 0.005);
+  // The variance the dropped planes n_i = -N/2 of an N = 64 FFT lattice would
+  // carry, relative to the whole lattice's, with P_n ~ |n|^(-11/3).
+  const int h = 32;
+  double all = 0.0, nyquist = 0.0;
+  for (int x = -h; x < h; ++x) {
+    for (int y = -h; y < h; ++y) {
+      for (int z = -h; z < h; ++z) {
+        const int n2 = x * x + y * y + z * z;
+        if (n2 == 0) continue;
+        const double p = std::pow(static_cast<double>(n2), -11.0 / 6.0);
+        all += p;
+        if (x == -h || y == -h || z == -h) nyquist += p;
+      }
+    }
+  }
+  MESSAGE("Nyquist planes: " << 100.0 * nyquist / all << "% of the variance");
+  CHECK(std::abs(nyquist / all - 0.0008) < 0.00005);
+}
+
 TEST_CASE("Lattice kernel matches the empirical covariance of simulated fields") {
   // Estimator for separation r and lag t: per field, the mean over 256 random
   // points x_p and random directions e_p of w_i(x_p, t) w_i(x_p + r e_p, 0),
