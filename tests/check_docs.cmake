@@ -5,7 +5,7 @@
 # (a) No file under include/, docs/, examples/, tests/, bench/, cmake/, nor
 #     README.md or the top-level CMakeLists.txt, cites the design briefing
 #     documents that are not part of the repository: the upper-case word
-#     S-P-E-C (as a whole word: TEST_SPEC, doctest's variable, is fine) and the
+#     S-P-E-C (as a whole word only: doctest's TEST_ + S-P-E-C variable is fine) and the
 #     file name D-E-S-I-G-N.md. The model they described is docs/model.md.
 #     The patterns below are spelled with character classes so that this
 #     script does not match itself.
