@@ -96,3 +96,19 @@ add_test(NAME study.dry_run
   COMMAND "${CMAKE_COMMAND}" -DMODE=dry "-DSTUDY=$<TARGET_FILE:study>"
     "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/dry" -P "${_study_script}")
 set_tests_properties(study.dry_run PROPERTIES LABELS study TIMEOUT 120)
+
+# (e) Faults: SIGKILL at pseudo-random moments with --resume each time; a
+# failing write (file size limit). The kill test uses a slower sweep (2000
+# playouts of depth 8, ~1.5 s) so that kills land inside tasks.
+set(_study_slow
+  --n 8 --gliders 2 --fields 2 --duration 12 --t0 4 --t1 12 --playouts 2000 --depth 8
+  --tau-c 16,inf --memory 2,5 --kinds random,partial,full --seed 3 --threads 1)
+string(REPLACE ";" "|" _study_slow_arg "${_study_slow}")
+add_test(NAME study.kill_resume
+  COMMAND "${CMAKE_COMMAND}" -DMODE=kill "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_slow_arg}" "-DWORK_DIR=${_study_work}/kill" -P "${_study_script}")
+set_tests_properties(study.kill_resume PROPERTIES LABELS study TIMEOUT 300)
+add_test(NAME study.write_failure
+  COMMAND "${CMAKE_COMMAND}" -DMODE=write_failure "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/write_failure" -P "${_study_script}")
+set_tests_properties(study.write_failure PROPERTIES LABELS study TIMEOUT 120)

@@ -10,6 +10,10 @@
 #   -DMODE=mpi     also STUDY_MPI, MPIEXEC, NP_FLAG, MPI_PREFLAGS
 #       the same sweep on 1 process and on 2 MPI ranks: identical files; and
 #       a --stop-after 1 / --resume cycle under MPI.
+#   -DMODE=kill    the sweep ARGS killed by SIGKILL at pseudo-random moments
+#       and resumed each time: the uninterrupted run's files, byte for byte.
+#   -DMODE=write_failure  the sweep with every file limited to 4 KiB (a
+#       failing write): exit 1, nothing marked finished; then --resume.
 #   -DMODE=dry     the sweep ARGS with --dry-run: exit 0, the task list and
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=bad     also BAD_ARGS, KEY
@@ -274,6 +278,73 @@ elseif(MODE STREQUAL "bad")
   if(_done OR _ran)
     message(FATAL_ERROR "tasks ran despite the bad configuration: ${_done} ${_ran}")
   endif()
+elseif(MODE STREQUAL "kill")
+  # Killed (SIGKILL, coreutils timeout) at pseudo-random moments and resumed
+  # until it finishes: the same files as an uninterrupted run, no task logged
+  # twice, and at least two kills landed while work remained.
+  find_program(TIMEOUT timeout REQUIRED)
+  set(A "${WORK_DIR}/once")
+  set(B "${WORK_DIR}/killed")
+  run(once "${STUDY}" ${ARGS} --out "${A}")
+  expect_rc(once 0)
+  set(_kills 0)
+  set(_resume "")
+  foreach(_i RANGE 1 30)
+    string(RANDOM LENGTH 2 ALPHABET 0123456789 RANDOM_SEED ${_i} _hundredths)
+    math(EXPR _ms "100 + 3 * ${_hundredths} + 20 * ${_i}")  # 0.12 .. 1.0 s
+    math(EXPR _s "${_ms} / 1000")
+    math(EXPR _frac "${_ms} % 1000")
+    string(LENGTH "${_frac}" _len)
+    if(_len EQUAL 1)
+      set(_frac "00${_frac}")
+    elseif(_len EQUAL 2)
+      set(_frac "0${_frac}")
+    endif()
+    run(part "${TIMEOUT}" -s KILL "${_s}.${_frac}" "${STUDY}" ${ARGS} --out "${B}" ${_resume})
+    set(_resume --resume)
+    if(part_rc EQUAL 0)
+      break()
+    elseif(part_rc EQUAL 137 OR part_rc MATCHES "killed")  # timeout's own exit, or killed with it
+      math(EXPR _kills "${_kills} + 1")
+    else()
+      message(FATAL_ERROR "exit ${part_rc} (expected 0 or 137 from SIGKILL):\n${part_err}")
+    endif()
+  endforeach()
+  if(_kills LESS 2)
+    message(FATAL_ERROR "only ${_kills} kill(s) landed before the run finished: the test is void")
+  endif()
+  run(last "${STUDY}" ${ARGS} --out "${B}" --resume)
+  expect_rc(last 0)
+  message(STATUS "${_kills} kills")
+  expect_same_files("${A}" "${B}")
+  run_log_ids("${B}" _ids)
+  set(_unique ${_ids})
+  list(REMOVE_DUPLICATES _unique)
+  if(NOT _ids STREQUAL _unique)
+    message(FATAL_ERROR "a task was logged twice: ${_ids}")
+  endif()
+elseif(MODE STREQUAL "write_failure")
+  # A write that fails (files limited to 4 KiB, SIGXFSZ ignored: write()
+  # returns EFBIG, as on a full disk): exit 1, no task marked finished;
+  # --resume without the limit then gives the uninterrupted run's files.
+  find_program(SH sh REQUIRED)
+  set(A "${WORK_DIR}/once")
+  set(B "${WORK_DIR}/failed")
+  run(once "${STUDY}" ${ARGS} --out "${A}")
+  expect_rc(once 0)
+  file(WRITE "${WORK_DIR}/limited.sh" "trap '' XFSZ\nulimit -f 4\nexec \"$@\"\n")
+  run(full "${SH}" "${WORK_DIR}/limited.sh" "${STUDY}" ${ARGS} --out "${B}")
+  expect_rc(full 1)
+  if(NOT full_err MATCHES "error while writing")
+    message(FATAL_ERROR "no write error reported:\n${full_err}")
+  endif()
+  finished_tasks("${B}" _done)
+  if(_done)
+    message(FATAL_ERROR "tasks marked finished after a failed write: ${_done}")
+  endif()
+  run(again "${STUDY}" ${ARGS} --out "${B}" --resume)
+  expect_rc(again 0)
+  expect_same_files("${A}" "${B}")
 elseif(MODE STREQUAL "dry")
   run(dry "${STUDY}" ${ARGS} --out "${WORK_DIR}/out" --dry-run)
   expect_rc(dry 0)
