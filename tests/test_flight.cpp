@@ -14,6 +14,7 @@
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
 #include "soaring/sim/flight.hpp"
+#include "soaring/sim/gliders.hpp"
 #include "soaring/sim/statistics.hpp"
 #include "soaring/wind/fourier_wind.hpp"
 #include "soaring/wind/thermal.hpp"
@@ -120,11 +121,14 @@ TEST_CASE("along a flight in a Fourier field the energy components add up to the
   }
 }
 
-TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
+TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gliders") {
 #if defined(_OPENMP)
   const int saved = omp_get_max_threads();
-  // Default planner, and the planner with its approximations (segment map,
-  // wind grid, batched playouts): each planner's tables and grids are its own.
+  // Partial-information, full-information and random gliders in one field,
+  // with the default planner and with its approximations (segment map, wind
+  // grid, batched playouts): each planner's tables and grids are its own,
+  // the full-information predictor is shared. 4 and 8 threads oversubscribe
+  // a 2-core machine, which only changes the interleaving.
   const auto fly = [](int threads, bool fast) {
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
@@ -138,11 +142,14 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
     mp.segment_map = fast;
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
     mp.batch = fast ? 8 : 1;
-    Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>> flight(wind, glider);
+    FullPredictor full(wind, full_information_params(glider, mp));
+    Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>, FullPilot> flight(wind, glider);
+    flight.on_decision([&full](const FourierWind& f) { full.update(f); });
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);
       flight.add(MctsPilot<Gp>(Gp(table, gp), glider, mp, 4, i), s);
       flight.add(RandomPilot(glider, 4, 10 + i), s);
+      flight.add(FullPilot(full, glider, mp, 4, 20 + i), s);
     }
     flight.run(10.0);
     std::vector<FlightRow> all;
@@ -153,14 +160,17 @@ TEST_CASE("same seed, 1 and 2 threads: identical trajectories") {
   for (const bool fast : {false, true}) {
     CAPTURE(fast);
     const auto one = fly(1, fast);
-    const auto two = fly(2, fast);
-    REQUIRE(one.size() == two.size());
-    bool same = true;
-    for (std::size_t k = 0; k < one.size(); ++k)
-      same = same && one[k].x == two[k].x && one[k].y == two[k].y && one[k].z == two[k].z &&
-             one[k].bank == two[k].bank && one[k].energy == two[k].energy &&
-             one[k].gust == two[k].gust;
-    CHECK(same);
+    for (const int threads : {2, 4, 8}) {
+      CAPTURE(threads);
+      const auto other = fly(threads, fast);
+      REQUIRE(one.size() == other.size());
+      bool same = true;
+      for (std::size_t k = 0; k < one.size(); ++k)
+        same = same && one[k].x == other[k].x && one[k].y == other[k].y &&
+               one[k].z == other[k].z && one[k].bank == other[k].bank &&
+               one[k].energy == other[k].energy && one[k].gust == other[k].gust;
+      CHECK(same);
+    }
   }
   omp_set_num_threads(saved);
 #else
