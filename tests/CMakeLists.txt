@@ -19,6 +19,15 @@ doctest_discover_tests(soaring_tests
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
   PROPERTIES LABELS unit)
 
+# Long tests (label "long"): their own executable, run by
+# `ctest --test-dir <build> -L long`; the presets' test runs exclude them.
+add_executable(soaring_long_tests main.cpp long/woodbury_slides.cpp)
+target_link_libraries(soaring_long_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
+doctest_discover_tests(soaring_long_tests
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+  TEST_PREFIX "long."
+  PROPERTIES LABELS long TIMEOUT 1800)
+
 # ---------------------------------------------------------------------------
 # Packaging tests: a tiny consumer project built against (1) an installed
 # soaring found with find_package(soaring CONFIG) and (2) the source tree via
