@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <ostream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -17,11 +19,13 @@
 
 namespace soaring {
 
-class CsvWriter {
+// A file that appears complete or not at all: written to "<path>.partial"
+// (parent directories created), renamed to <path> by commit(). Any failed
+// write, or a failure to close, makes commit() throw and leaves <path>
+// untouched. Used by CsvWriter, write_file_atomically and the study's files.
+class AtomicFile {
  public:
-  // `header` is the first line, naming every column with its unit, e.g.
-  // "n,time_s,k_rad_per_m,energy_m3_per_s2".
-  CsvWriter(std::filesystem::path path, const std::string& header)
+  explicit AtomicFile(std::filesystem::path path)
       : path_(std::move(path)), partial_(path_.string() + ".partial") {
     if (path_.has_parent_path()) {
       std::error_code ec;
@@ -32,22 +36,13 @@ class CsvWriter {
       throw invalid_argument("output path", "soaring: cannot write " + partial_.string() +
                                                 " (allowed: a path in a writable directory)");
     }
-    out_.precision(17);
-    out_ << header << '\n';
   }
-  CsvWriter(const CsvWriter&) = delete;
-  CsvWriter& operator=(const CsvWriter&) = delete;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
 
-  // Appends one row of values.
-  template <class... T>
-  void row(const T&... values) {
-    bool first = true;
-    ((out_ << (first ? "" : ",") << values, first = false), ...);
-    out_ << '\n';
-  }
-  // Makes the rows so far durable in the .partial file.
+  [[nodiscard]] std::ostream& stream() noexcept { return out_; }
+  // Makes what was written so far durable in the .partial file.
   void flush() { out_.flush(); }
-
   // Closes the file and renames it into place.
   void commit() {
     out_.close();
@@ -62,6 +57,41 @@ class CsvWriter {
   std::filesystem::path path_, partial_;
   std::ofstream out_;
   bool committed_ = false;
+};
+
+// Writes `text` to `path` through an AtomicFile.
+inline void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  AtomicFile f(path);
+  f.stream() << text;
+  f.commit();
+}
+
+class CsvWriter {
+ public:
+  // `header` is the first line, naming every column with its unit, e.g.
+  // "n,time_s,k_rad_per_m,energy_m3_per_s2".
+  CsvWriter(std::filesystem::path path, const std::string& header) : file_(std::move(path)) {
+    file_.stream().precision(17);
+    file_.stream() << header << '\n';
+  }
+
+  // Appends one row of values.
+  template <class... T>
+  void row(const T&... values) {
+    std::ostream& out = file_.stream();
+    bool first = true;
+    ((out << (first ? "" : ",") << values, first = false), ...);
+    out << '\n';
+  }
+  // Makes the rows so far durable in the .partial file.
+  void flush() { file_.flush(); }
+  // Closes the file and renames it into place.
+  void commit() { file_.commit(); }
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return file_.path(); }
+  [[nodiscard]] bool committed() const noexcept { return file_.committed(); }
+
+ private:
+  AtomicFile file_;
 };
 
 }  // namespace soaring

@@ -293,20 +293,6 @@ inline void check_config_text(std::string_view text, const std::string& file) {
   }
 }
 
-// Writes `text` to path.partial and renames it into place (atomic within a
-// directory), like CsvWriter.
-inline void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path partial = path.string() + ".partial";
-  {
-    std::ofstream f(partial, std::ios::out | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f)
-      throw std::runtime_error("soaring: error while writing " + partial.string());
-  }
-  std::filesystem::rename(partial, path);
-}
-
 }  // namespace detail::study
 
 // Parses one glider kind ("random", "full", "partial"); throws naming "kinds".
@@ -991,10 +977,10 @@ inline std::vector<std::string> key_lines(const std::string& text) {
                                 ") or another --out");
     }
   }
-  detail::study::write_file_atomically(recorded, now);
+  write_file_atomically(recorded, now);
   const fs::path log = task_dir(c) / "runs.log";
   if (!fs::exists(log))
-    detail::study::write_file_atomically(log, std::string(runs_header) + "\n");
+    write_file_atomically(log, std::string(runs_header) + "\n");
   std::vector<Task> pending;
   for (const Task& t : tasks(c))
     if (!resume || !task_finished(c, t))
@@ -1246,7 +1232,7 @@ inline std::string write_results(const StudyConfig& c) {
   const auto summary = summarize(c, per_task);
   write_summary(c, summary, per_task);
   const std::string tables = markdown_tables(c, summary);
-  detail::study::write_file_atomically(c.out / "tables.md", tables);
+  write_file_atomically(c.out / "tables.md", tables);
   return tables;
 }
 
