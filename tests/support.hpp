@@ -3,12 +3,34 @@
 
 #include <soaring/soaring.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <complex>
+#include <filesystem>
+#include <string>
 #include <numbers>
 #include <vector>
 
 namespace soaring::test {
+
+// A fresh directory under the system's temporary directory, removed at the end.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path = std::filesystem::temp_directory_path() /
+           ("soaring_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
 
 inline soaring::FourierWind make_wind(int n, std::uint64_t seed, double tau_c = 32.0,
                                       double sigma = 1.0) {

@@ -17,28 +17,14 @@
 #endif
 
 #include "soaring/sim/csv.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 using namespace soaring;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() /
-           ("soaring_test_csv_" + std::to_string(stamp) + "_" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-};
+using test::TempDir;
 
 std::string read_file(const fs::path& p) {
   std::ifstream f(p);
