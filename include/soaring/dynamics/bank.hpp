@@ -22,6 +22,8 @@ namespace soaring {
 
 // Runtime parameters of the bank control and the timing, SI units and degrees.
 struct BankControlParams {
+  static constexpr double max_levels = 1000;                // bank_limit_deg / bank_step_deg
+  static constexpr double max_steps_per_decision = 1e6;     // decision_interval / dt
   double bank_step_deg = 10.0;      // one control move changes the bank by this
   double bank_limit_deg = 40.0;     // |bank| <= limit; a multiple of the step
   double decision_interval = 0.5;   // s between decisions (reference code: 1 s)
@@ -51,15 +53,20 @@ struct BankControlParams {
     detail::require(std::isfinite(bank_limit_deg) && bank_limit_deg >= 0.0 &&
                         bank_limit_deg < 90.0,
                     o + ".bank_limit_deg", bank_limit_deg, "a number in [0, 90) [deg]");
+    // The level and step counts are ints (max_bank_level, steps_per_decision):
+    // bounded, or a huge ratio (every double above 2^53 is "whole") would pass
+    // and overflow.
     const double levels = bank_limit_deg / bank_step_deg;
-    detail::require(std::abs(levels - std::round(levels)) < 1e-9, o + ".bank_limit_deg",
-                    bank_limit_deg, "a multiple of bank_step_deg");
+    detail::require(std::abs(levels - std::round(levels)) < 1e-9 && levels <= max_levels,
+                    o + ".bank_limit_deg", bank_limit_deg,
+                    "a multiple of bank_step_deg, at most 1000 steps");
     detail::require_positive(dt, o + ".dt");
     detail::require_positive(decision_interval, o + ".decision_interval");
     const double steps = decision_interval / dt;
-    detail::require(steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) < 1e-9,
+    detail::require(steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) < 1e-9 &&
+                        steps <= max_steps_per_decision,
                     o + ".decision_interval", decision_interval,
-                    "a positive integer multiple of dt");
+                    "a positive integer multiple of dt, at most 10^6 steps");
     scales.validate();
   }
 };

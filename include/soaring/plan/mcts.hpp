@@ -108,6 +108,13 @@ struct MctsParams {
     detail::require(playouts >= 1, "MctsParams.playouts", playouts, "an integer >= 1");
     detail::require(std::isfinite(exploration) && exploration >= 0.0, "MctsParams.exploration",
                     exploration, "a finite number >= 0");
+    detail::require(choice == MctsChoice::best_mean || choice == MctsChoice::most_visited,
+                    "MctsParams.choice", static_cast<int>(choice),
+                    "MctsChoice::best_mean or MctsChoice::most_visited");
+    detail::require(wind_sampling == WindSampling::segment_midpoint ||
+                        wind_sampling == WindSampling::per_stage,
+                    "MctsParams.wind_sampling", static_cast<int>(wind_sampling),
+                    "WindSampling::segment_midpoint or WindSampling::per_stage");
     detail::require(segment_steps >= 1 && segment_steps <= 1000, "MctsParams.segment_steps",
                     segment_steps, "an integer in [1, 1000]");
     detail::require(batch >= 1 && batch <= max_batch, "MctsParams.batch", batch,
