@@ -3,13 +3,19 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "soaring/plan/mcts.hpp"
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
+#include "soaring/sim/flight.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/thermal.hpp"
 #include "support.hpp"
@@ -33,6 +39,80 @@ GliderState level_flight(double bank = 0.0) {
 
 // The uniform wind as a predictor (steady and known).
 using Uniform = KnownWind<UniformWind>;
+
+// The exhaustive oracle: every path of `depth` moves the dynamics allows
+// from s (Dynamics::moves at each state reached, so the bank limit prunes
+// the tree), each scored by the planner's own evaluate(), and the best and
+// worst score among the paths starting with each first move (index move + 1).
+struct Exhaustive {
+  std::vector<std::vector<int>> paths;
+  std::vector<double> scores;
+  std::array<double, 3> best{}, worst{};
+  std::array<int, 3> count{};
+  std::size_t best_path = 0;
+  [[nodiscard]] double top() const { return scores[best_path]; }
+  [[nodiscard]] double bottom() const { return *std::min_element(scores.begin(), scores.end()); }
+};
+
+void enumerate_paths(const Glider& g, const GliderState& s, int depth, std::vector<int>& prefix,
+                     std::vector<std::vector<int>>& out) {
+  if (static_cast<int>(prefix.size()) == depth) {
+    out.push_back(prefix);
+    return;
+  }
+  const Moves m = g.moves(s);
+  for (const int move : m.view()) {
+    GliderState x = s;
+    g.apply(x, move);
+    prefix.push_back(move);
+    enumerate_paths(g, x, depth, prefix, out);
+    prefix.pop_back();
+  }
+}
+
+template <class P>
+Exhaustive exhaustive(Mcts<P>& planner, const P& predictor, const GliderState& s, double t) {
+  Exhaustive e;
+  std::vector<int> prefix;
+  enumerate_paths(planner.dynamics(), s, planner.params().depth, prefix, e.paths);
+  e.best.fill(-std::numeric_limits<double>::infinity());
+  e.worst.fill(std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < e.paths.size(); ++i) {
+    const double v = planner.evaluate(s, predictor, t, e.paths[i]);
+    e.scores.push_back(v);
+    const auto c = static_cast<std::size_t>(e.paths[i][0] + 1);
+    e.best[c] = std::max(e.best[c], v);
+    e.worst[c] = std::min(e.worst[c], v);
+    ++e.count[c];
+    if (v > e.scores[e.best_path]) e.best_path = i;
+  }
+  return e;
+}
+
+// A pilot (sim/pilots.hpp) that flies a fixed list of moves, decision k
+// making moves[k]: the gain actually flown along a path, by the Flight's
+// own integration (RK4 steps of dt in the exact wind at every stage).
+struct ScriptedPilot {
+  using dynamics_type = Glider;
+  std::vector<int> moves;
+  void observe(double, const Vec3&, const Vec3&) noexcept {}
+  [[nodiscard]] int decide(double, const GliderState&, std::uint64_t k) const {
+    return moves.at(static_cast<std::size_t>(k));
+  }
+};
+
+// Energy gain eps(end) - eps(start) (v_c^2) of flying `moves` from s in the
+// steady field, from the Flight's recorded energies (metres of energy height).
+template <class Field>
+double flown_gain(const Field& field, const Glider& glider, const GliderState& s,
+                  const std::vector<int>& moves) {
+  Field copy = field;
+  Flight<Field, Glider, ScriptedPilot> flight(copy, glider);
+  flight.add(ScriptedPilot{moves}, s);
+  flight.run(static_cast<double>(moves.size()) * glider.params().decision_interval);
+  const auto track = flight.track(0);
+  return (track.back().energy - track.front().energy) / glider.params().scales.length();
+}
 
 }  // namespace
 
@@ -278,4 +358,197 @@ TEST_CASE("evaluate scores a given path as a playout would") {
                   soaring::invalid_argument);
   CHECK_THROWS_AS((void)mcts.evaluate(s, NoInformation{}, 0.0, std::vector<int>{2}),
                   soaring::invalid_argument);
+}
+
+TEST_CASE("MCTS against exhaustive search of every path at depth 4 and 5") {
+  // Oracle: all 3^d paths (fewer where the 40 deg limit prunes them) scored
+  // by evaluate(), the planner's own integration. With the tree as deep as
+  // the paths, every playout's score is the score of one of these paths
+  // (its tree part and random completion together make d allowed moves), so
+  //  - each root child's value, a running mean of such scores, lies within
+  //    [worst, best] of the paths starting with its move (exact up to the
+  //    rounding of the running mean, ~1e-16 relative: bound 1e-12);
+  //  - with 20000 playouts the best-mean move is the first move of the best
+  //    path. Starts where that is clear-cut (the margin: the best score
+  //    with that first move minus the best with any other, measured):
+  //      uniform wind, 30 deg bank: roll out (-1); depth 4: margin 8.1e-3
+  //        of a spread of 3.5e-2 (v_c^2), depth 5: 1.05e-2 of 6.4e-2;
+  //      uniform wind, level: hold (0); depth 4: 1.0e-3 of 8.8e-3,
+  //        depth 5: 1.1e-3 of 2.3e-2;
+  //      30 m from a 3 m/s thermal's axis, heading past it: turn in (+1);
+  //        depth 4: 7.9e-3 of 4.1e-2, depth 5: 1.5e-2 of 8.4e-2.
+  //    The root values separate by more than the margins (UCT's mean over a
+  //    subtree rewards subtrees of good paths): 2.2e-3 to 1.1e-2 measured.
+  const Glider glider;
+  const double step = glider.params().bank_step();
+  const UniformWind air(Vec3{0.1, 0.05, 0.02});
+  const Uniform uniform(air);
+  ThermalParams tp;  // 3 m/s, R = 40 m, axis at the origin
+  const Thermal thermal(tp);
+  const KnownWind<Thermal> known(thermal);
+  struct Case {
+    std::string name;
+    bool in_thermal;
+    GliderState start;
+    int expected;  // the exhaustive best path's first move, checked below too
+  };
+  const std::vector<Case> cases = {
+      {"uniform wind, 30 deg bank", false, {{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 3 * step}, -1},
+      {"uniform wind, level", false, {{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 0.0}, 0},
+      {"thermal 30 m to the left", true, {{0.0, -3.0, 10.0}, {1.0, 0.0, 0.0}, 0.0}, 1},
+  };
+  for (const int depth : {4, 5}) {
+    for (const Case& c : cases) {
+      CAPTURE(depth);
+      CAPTURE(c.name);
+      MctsParams p;
+      p.depth = depth;
+      p.playouts = 20000;
+      const auto check = [&](auto& planner, const auto& predictor) {
+        const Exhaustive e = exhaustive(planner, predictor, c.start, 0.0);
+        const int best_move = e.paths[e.best_path][0];
+        CHECK(best_move == c.expected);
+        double runner_up = -std::numeric_limits<double>::infinity();
+        for (std::size_t m = 0; m < 3; ++m)
+          if (static_cast<int>(m) - 1 != best_move) runner_up = std::max(runner_up, e.best[m]);
+        MESSAGE(c.name << ", depth " << depth << ": " << e.paths.size() << " paths, margin "
+                       << e.top() - runner_up << " of a spread " << e.top() - e.bottom());
+        const MctsDecision d = planner.decide(c.start, predictor, 0.0, 0);
+        CHECK(d.move == best_move);
+        int visits = 0;
+        for (int k = 0; k < d.children; ++k) {
+          const auto m = static_cast<std::size_t>(d.moves[k] + 1);
+          CHECK(d.values[k] <= e.best[m] + 1e-12);
+          CHECK(d.values[k] >= e.worst[m] - 1e-12);
+          visits += d.visits[k];
+        }
+        CHECK(visits == p.playouts);
+        CHECK(d.expected_gain <= e.top() + 1e-12);
+      };
+      if (c.in_thermal) {
+        Mcts<KnownWind<Thermal>> planner(glider, p, 1, 0);
+        check(planner, known);
+      } else {
+        Mcts<Uniform> planner(glider, p, 1, 0);
+        check(planner, uniform);
+      }
+    }
+  }
+}
+
+TEST_CASE("MCTS's expected gain approaches the exhaustive best path's score as playouts grow") {
+  // Best-mean choice: the expected gain is the chosen child's mean, at most
+  // the best path's score (a mean of path scores, previous test). As the
+  // playouts grow, UCT visits the best paths more and the gap shrinks.
+  // At the default C = 0.5 the bonus 2 C sqrt(2 ln N / n) (~0.05 v_c^2 at
+  // N = 20000) exceeds the whole spread of the depth-4 scores (0.01-0.04),
+  // so the search stays nearly uniform and the gap shrinks slowly; the
+  // clearest case, the 30 deg bank in a uniform wind, still shrinks at every
+  // step (measured 5.41e-3, 5.31e-3, 5.05e-3 at 1000, 4000, 20000 playouts,
+  // while other seeds move the gap by < 1e-5). At C = 0.1, on the scale of
+  // the spread, the gap shrinks faster: measured 4.85e-3, 4.25e-3, 3.11e-3
+  // (bank) and 2.39e-3, 2.24e-3, 1.92e-3 (thermal); the steps (>= 1.5e-4)
+  // are 10x the seed-to-seed change. Asserted: strictly decreasing, each
+  // step at least 5e-5 at C = 0.1, and 20000 playouts closing at least 10%
+  // of the gap at 1000.
+  const Glider glider;
+  const double step = glider.params().bank_step();
+  const UniformWind air(Vec3{0.1, 0.05, 0.02});
+  const Uniform uniform(air);
+  const Thermal thermal{ThermalParams{}};
+  const KnownWind<Thermal> known(thermal);
+  const GliderState banked{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 3 * step};
+  const GliderState near_thermal{{0.0, -3.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
+  const auto gaps = [&](const auto& predictor, const GliderState& s, double c) {
+    using P = std::remove_cvref_t<decltype(predictor)>;
+    MctsParams p;
+    p.depth = 4;
+    p.exploration = c;
+    Mcts<P> oracle(glider, p, 1, 0);
+    const double top = exhaustive(oracle, predictor, s, 0.0).top();
+    std::vector<double> out;
+    for (const int n : {1000, 4000, 20000}) {
+      p.playouts = n;
+      Mcts<P> planner(glider, p, 1, 0);
+      out.push_back(top - planner.decide(s, predictor, 0.0, 0).expected_gain);
+    }
+    return out;
+  };
+  const auto default_bank = gaps(uniform, banked, 0.5);
+  CAPTURE(default_bank[0]);
+  CAPTURE(default_bank[1]);
+  CAPTURE(default_bank[2]);
+  CHECK(default_bank[2] >= -1e-12);
+  CHECK(default_bank[1] < default_bank[0]);
+  CHECK(default_bank[2] < default_bank[1]);
+  for (const bool in_thermal : {false, true}) {
+    CAPTURE(in_thermal);
+    const std::vector<double> g =
+        in_thermal ? gaps(known, near_thermal, 0.1) : gaps(uniform, banked, 0.1);
+    CAPTURE(g[0]);
+    CAPTURE(g[1]);
+    CAPTURE(g[2]);
+    CHECK(g[2] >= -1e-12);
+    CHECK(g[0] - g[1] > 5e-5);
+    CHECK(g[1] - g[2] > 5e-5);
+    CHECK(g[2] < 0.9 * g[0]);
+  }
+}
+
+TEST_CASE("the best path's planned gain is the gain flown along it") {
+  // The exhaustive best depth-4 path (previous tests) flown by a Flight
+  // with a scripted pilot: RK4 steps of dt = 0.05 s in the exact wind at
+  // every stage, energy from the recorded rows. The fine reference planner
+  // (segment_steps = 10 = 0.5 s / dt, wind_sampling = per_stage) integrates
+  // exactly so in a steady field: the same RK4 steps, the same stage winds,
+  // so it must agree to rounding (the Flight batches the stages of its
+  // gliders; the recorded energies are in metres: bound 1e-12 v_c^2,
+  // measured <= 3e-15). The default coarse planner (one RK4 step of 0.5 s,
+  // the wind held at the segment's midpoint) differs by its integration
+  // error: in the uniform wind only RK4's error of the 0.5 s step (the
+  // phugoid's h omega ~ 0.7: ~1e-4 v_c^2 per segment in energy, cf. the
+  // coarse-vs-fine test above), in the thermal also the held updraft (it
+  // changes by up to ~5% across a 5 m segment 30 m from the axis). Measured
+  // |coarse - flown| 3.9e-5 (uniform) and 9.4e-4 (thermal) of gains -0.087
+  // and 0.174 (fine - flown: 0 and 7e-16); bounds 1e-4 and 3e-3 (2.5-3x the
+  // measured, below the 7.9e-3 and 8.1e-3 margins of the exhaustive test, so
+  // the held wind cannot reorder its clear-cut first moves).
+  const Glider glider;
+  const double step = glider.params().bank_step();
+  const UniformWind air(Vec3{0.1, 0.05, 0.02});
+  const Uniform uniform(air);
+  const Thermal thermal{ThermalParams{}};
+  const KnownWind<Thermal> known(thermal);
+  MctsParams coarse;
+  coarse.depth = 4;
+  MctsParams fine = coarse;
+  fine.segment_steps = glider.params().steps_per_decision();
+  fine.wind_sampling = WindSampling::per_stage;
+  REQUIRE(fine.segment_steps == 10);
+  const auto run = [&](const auto& field, const auto& predictor, const GliderState& s,
+                       double bound) {
+    using P = std::remove_cvref_t<decltype(predictor)>;
+    Mcts<P> mc(glider, coarse, 1, 0), mf(glider, fine, 1, 0);
+    const Exhaustive e = exhaustive(mc, predictor, s, 0.0);
+    const std::vector<int>& best = e.paths[e.best_path];
+    const double flown = flown_gain(field, glider, s, best);
+    const double planned_fine = mf.evaluate(s, predictor, 0.0, best);
+    const double planned_coarse = e.top();
+    MESSAGE("flown " << flown << ", fine - flown " << planned_fine - flown << ", coarse - flown "
+                     << planned_coarse - flown);
+    CHECK(std::abs(planned_fine - flown) < 1e-12);
+    CHECK(std::abs(planned_coarse - flown) < bound);
+    // And the same for every path: the fine planner is the flight.
+    double worst = 0.0;
+    for (const auto& path : e.paths)
+      worst = std::max(worst,
+                       std::abs(mf.evaluate(s, predictor, 0.0, path) - flown_gain(field, glider, s, path)));
+    CHECK(worst < 1e-12);
+  };
+  SUBCASE("uniform wind, 30 deg bank") {
+    run(air, uniform, GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 3 * step}, 1e-4);
+  }
+  SUBCASE("thermal 30 m to the left") {
+    run(thermal, known, GliderState{{0.0, -3.0, 10.0}, {1.0, 0.0, 0.0}, 0.0}, 3e-3);
+  }
 }
