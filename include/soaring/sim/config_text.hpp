@@ -1,0 +1,154 @@
+#pragma once
+// The text side of the study's configuration: splitting and trimming, whole-
+// string numbers, integer keys written in digits, and the line-by-line check
+// of a --config file (a key given twice, malformed lines, unclosed lists or
+// quotes). Standard library only, so that the fuzz target
+// (tests/fuzz/config_fuzz.cpp) builds it alone.
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "soaring/core/errors.hpp"
+
+namespace soaring::detail::study {
+
+inline std::vector<std::string> split(std::string_view s, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t p = s.find(sep, start);
+    out.emplace_back(s.substr(start, p == std::string_view::npos ? s.npos : p - start));
+    if (p == std::string_view::npos)
+      break;
+    start = p + 1;
+  }
+  return out;
+}
+
+inline std::string trim(std::string_view s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string_view::npos)
+    return {};
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return std::string(s.substr(a, b - a + 1));
+}
+
+// The whole string as a double (no trailing characters); nullopt otherwise.
+inline std::optional<double> parse_double(std::string_view s) {
+  const std::string t = trim(s);
+  if (t.empty())
+    return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size())
+    return std::nullopt;
+  return v;
+}
+
+// The integer value of `key` written in decimal digits with an optional
+// sign ("1000", "-1"; not "1e3", "1000.0" or "10 00"), in [lo, hi]; throws
+// invalid_argument naming the key, the text and what is allowed.
+inline long long parse_integer(std::string_view key, std::string_view text, long long lo,
+                               long long hi) {
+  const std::string t = trim(text);
+  const std::string allowed = "an integer in [" + std::to_string(lo) + ", " +
+                              std::to_string(hi) +
+                              "] written in decimal digits (no exponent, no decimal point)";
+  long long v = 0;
+  const char* first = t.data();
+  const char* last = t.data() + t.size();
+  if (!t.empty() && t[0] == '+')
+    ++first;  // from_chars takes '-' only
+  const auto r = std::from_chars(first, last, v);
+  if (t.empty() || r.ec == std::errc::invalid_argument || r.ptr != last)
+    detail::throw_invalid(key, t.empty() ? std::string("\"\"") : t, allowed);
+  if (r.ec == std::errc::result_out_of_range || v < lo || v > hi)
+    detail::throw_invalid(key, t, allowed);
+  return v;
+}
+
+// Checks the text of a --config file before it is read (file: its name, for
+// the messages): every line is blank, a comment (# ...), or
+//   key = value    [# comment]
+// with a key of letters, digits, '-' and '_' and a value that is a number, a
+// word, a quoted string or a list [...] closed on the same line; no key is
+// given twice. Throws invalid_argument naming the key (or the line) and what
+// is wrong. What the keys mean is checked afterwards, key by key.
+inline void check_config_text(std::string_view text, const std::string& file) {
+  std::vector<std::pair<std::string, int>> seen;  // key, line
+  int number = 0;
+  for (const std::string& raw : split(text, '\n')) {
+    ++number;
+    const std::string where = file + " line " + std::to_string(number);
+    // Cut a comment: a '#' outside quotes.
+    std::string line;
+    char quote = 0;
+    for (const char ch : raw) {
+      if (quote != 0) {
+        if (ch == quote)
+          quote = 0;
+      } else if (ch == '"' || ch == '\'') {
+        quote = ch;
+      } else if (ch == '#') {
+        break;
+      }
+      line += ch;
+    }
+    line = trim(line);
+    if (line.empty())
+      continue;
+    const std::string shown = "'" + trim(raw) + "' (" + where + ")";
+    if (quote != 0)
+      detail::throw_invalid("config", shown, "a value whose quotes are closed on its line");
+    const auto eq = line.find('=');
+    if (line.front() == '[' || eq == std::string::npos)
+      detail::throw_invalid("config", shown,
+                            "'key = value' lines, comments (#) and blank lines (no sections)");
+    const std::string key = trim(std::string_view(line).substr(0, eq));
+    const std::string value = trim(std::string_view(line).substr(eq + 1));
+    const bool key_ok =
+        !key.empty() && std::all_of(key.begin(), key.end(), [](char ch) {
+          return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
+        });
+    if (!key_ok)
+      detail::throw_invalid("config", shown, "a key of letters, digits, '-' and '_' before '='");
+    if (value.empty())
+      detail::throw_invalid(key, "nothing (" + where + ")", "a value after '='");
+    if (value.front() == '[' || value.back() == ']') {
+      int depth = 0;
+      bool balanced = value.front() == '[' && value.back() == ']';
+      char q = 0;
+      for (std::size_t i = 0; i < value.size() && balanced; ++i) {
+        const char ch = value[i];
+        if (q != 0) {
+          if (ch == q) q = 0;
+        } else if (ch == '"' || ch == '\'') {
+          q = ch;
+        } else if (ch == '[') {
+          ++depth;
+        } else if (ch == ']') {
+          if (--depth < 0 || (depth == 0 && i + 1 != value.size())) balanced = false;
+        }
+      }
+      if (!balanced || depth != 0)
+        detail::throw_invalid(key, value + " (" + where + ")",
+                              "a list [a, b, ...] opened and closed on its line");
+    }
+    for (const auto& [k, at] : seen)
+      if (k == key)
+        detail::throw_invalid(key, "given twice (" + file + " lines " + std::to_string(at) +
+                                       " and " + std::to_string(number) + ")",
+                              "each key at most once in a config file");
+    seen.emplace_back(key, number);
+  }
+}
+
+}  // namespace soaring::detail::study
