@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <numbers>
 #include <span>
@@ -880,4 +881,236 @@ TEST_CASE("at_time with a LagCache: the same slices, shared by lag") {
   CHECK(cache.size() == 69);
   cache.clear();
   CHECK(cache.size() == 0);
+}
+
+// ---- variance against a fresh solve; calibration in a FourierWind ----
+
+namespace {
+
+// The oracle of variance(t, x): A built from the test's own record of the last
+// M observations (not from the predictor's storage) and the kernel, with the
+// nugget on the diagonal as the GP adds it (A_ii = K(0, 0) + nugget),
+// factorised afresh by Eigen's LLT; var = sigma^2 (K(0,0) - |L^{-1} k*|^2).
+template <class K>
+struct FreshVariance {
+  const K* kernel;
+  std::vector<GpSample> samples;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  double cond = 0.0, lambda_min = 0.0;
+
+  FreshVariance(const K& k, const std::deque<GpSample>& record, double nugget)
+      : kernel(&k), samples(record.begin(), record.end()) {
+    const int n = static_cast<int>(samples.size());
+    Eigen::MatrixXd a(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        a(i, j) = k(norm(samples[i].x - samples[j].x), std::abs(samples[i].t - samples[j].t)) +
+                  (i == j ? nugget : 0.0);
+    llt.compute(a);
+    REQUIRE(llt.info() == Eigen::Success);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a, Eigen::EigenvaluesOnly);
+    lambda_min = es.eigenvalues().minCoeff();
+    cond = es.eigenvalues().maxCoeff() / lambda_min;
+  }
+  [[nodiscard]] double operator()(double t, const Vec3& x) const {
+    const int n = static_cast<int>(samples.size());
+    Eigen::VectorXd k(n);
+    for (int i = 0; i < n; ++i)
+      k[i] = (*kernel)(norm(x - samples[i].x), std::abs(t - samples[i].t));
+    const Eigen::VectorXd v = llt.matrixL().solve(k);
+    return kernel->variance() * ((*kernel)(0.0, 0.0) - v.squaredNorm());
+  }
+};
+
+// Feeds `total` observations along a glide path to a GP with window M and,
+// after each count in `checks`, compares variance(t, x) and
+// at_time(t).variance(x) with FreshVariance at 40 random query points: near
+// the samples (a random sample's position plus a normal offset of 1.5 l_c per
+// axis, so never on a sample), at times uniform from 2 t_c before the oldest
+// sample to `ahead` t_c after the newest one. Returns the largest relative
+// difference seen; `tolerance` is the relative bound checked.
+template <class K>
+double check_variance_fresh(const K& kernel, int memory, std::span<const int> checks, double ahead,
+                            double tolerance, std::uint64_t seed) {
+  GpParams p;
+  p.memory = memory;
+  GaussianProcess<K> gp(kernel, p);
+  GlidePath path(seed);
+  std::deque<GpSample> record;
+  const CounterRng rng(seed + 1000, RngDomain::user);
+  double worst = 0.0;
+  int observed = 0;
+  std::uint64_t q = 0;
+  for (int target : checks) {
+    for (; observed < target; ++observed, path.advance()) {
+      const Vec3 w = path.random_wind(0.1);
+      gp.observe(path.t, path.x, w);
+      record.push_back({path.t, path.x, w});
+      if (static_cast<int>(record.size()) > memory) record.pop_front();
+    }
+    REQUIRE(gp.size() == static_cast<int>(record.size()));
+    const FreshVariance<K> fresh(kernel, record, p.nugget);
+    REQUIRE(fresh.cond < 1e4);  // the premise of the tolerance
+    const double t_old = record.front().t, t_new = record.back().t;
+    double worst_here = 0.0, smallest = std::numeric_limits<double>::infinity(), max_lag = 0.0;
+    for (int k = 0; k < 40; ++k, ++q) {
+      const double t = t_old - 2.0 + (t_new + ahead - t_old + 2.0) * rng.uniform(q, 1);
+      const std::size_t at = std::min<std::size_t>(
+          record.size() - 1, static_cast<std::size_t>(rng.uniform(q, 2) * record.size()));
+      const Vec3 x =
+          record[at].x + 1.5 * Vec3{rng.normal(q, 3), rng.normal(q, 4), rng.normal(q, 5)};
+      max_lag = std::max({max_lag, t_new - t, t - t_old});
+      const double expected = fresh(t, x);
+      REQUIRE(expected > 0.0);
+      smallest = std::min(smallest, expected / kernel.variance());
+      const double v = gp.variance(t, x);
+      const double vs = gp.at_time(t).variance(x);
+      CAPTURE(target);
+      CAPTURE(t);
+      CHECK(std::abs(v - expected) <= tolerance * expected);
+      CHECK(std::abs(vs - expected) <= tolerance * expected);
+      worst_here = std::max({worst_here, std::abs(v - expected) / expected,
+                             std::abs(vs - expected) / expected});
+    }
+    MESSAGE("after " << target << " observations (n = " << record.size() << "): cond(A) = "
+                     << fresh.cond << ", max lag " << max_lag << ", smallest var / sigma^2 "
+                     << smallest << ", max relative |var - fresh| = " << worst_here);
+    worst = std::max(worst, worst_here);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("variance(t, x) and at_time(t).variance(x) equal a fresh solve off the samples") {
+  // Tolerance, relative to the variance: 1e-9. Both sides compute
+  // q = k*^T A^{-1} k* (q <= 1) from A with cond(A) <= 1.7e3 on these paths
+  // (printed: 3e2 .. 1.6e3 for both kernels, the SE one with l = 0.7 l_c;
+  // REQUIREd below 1e4). A backward-stable Cholesky gets q to
+  // ~n eps cond(A) q <= 2e-11 (n = 50); the GP's A^{-1} is a fresh inverse
+  // updated at most 199 times, its drift held near the 1e-11 the slide tests
+  // measure. The variance at these points is >= 0.12 sigma^2 (printed), so
+  // the expected relative error is <~ 2e-10 (measured <= 2.4e-12). A
+  // nugget in A that is off by 0.1% is caught (measured 1e-9 .. 4e-8); one
+  // left out of A, or added back to the variance, is off by >= 1e-6.
+  const int checks[] = {7, 50, 120, 199};
+  SUBCASE("SquaredExponentialKernel") {
+    const SquaredExponentialKernel kernel{0.7, 10.0, 0.01};
+    const double worst = check_variance_fresh(kernel, 50, checks, 5.0, 1e-9, 41);
+    MESSAGE("SE: max relative |var - fresh| = " << worst);
+  }
+  SUBCASE("Tabulated<KolmogorovKernel>") {
+    WindParams wp;  // N = 64, tau_c = 32 s
+    const Scales& s = wp.scales;
+    const Tabulated<KolmogorovKernel> kernel(KolmogorovKernel(wp), s.length_to_nd(500.0),
+                                             s.time_to_nd(30.0));
+    // Lags up to 24.5 + 5 = 29.5 t_c: inside the table's t_max = 30.
+    const double worst = check_variance_fresh(kernel, 50, checks, 5.0, 1e-9, 42);
+    MESSAGE("Tabulated<KolmogorovKernel>: max relative |var - fresh| = " << worst);
+  }
+}
+
+TEST_CASE("calibration in FourierWind: with the LatticeKernel prior E[error^2 / variance] = 1") {
+  // N = 16, tau_c = 32 s, sigma = 1 m/s. In each field (its own seed) four
+  // gliders, started 35 l_c apart (minimal periodic distance; each flies
+  // 10 l_c), sample the wind every 0.5 s for 10 s (M = 20 samples, exact mode
+  // sums, the field advancing by its exact OU transition between samples);
+  // then the wind 2 s after the last sample is predicted (a) 2 s further
+  // along each path and (b) at a random point ~2 l_c per axis off its last
+  // position. If the prior is the field's covariance, error / sqrt(variance)
+  // is N(0, 1) whatever the geometry, so E[error^2 / variance] = 1.
+  // LatticeKernel is that covariance averaged over directions (the lattice's
+  // own shells); the continuum KolmogorovKernel is not. The 4 gliders x 2
+  // points x 3 components of one field share the field (and per glider the
+  // geometry), so they are averaged per field and the standard error comes
+  // from the independent per-field means.
+  WindParams wp;
+  wp.n = 16;
+  wp.tau_c = 32.0;
+  const LatticeKernel lattice(wp);
+  const Tabulated<KolmogorovKernel> continuum(KolmogorovKernel(wp), 50.0, 30.0);
+  GpParams gp_params;
+  gp_params.memory = 20;
+  constexpr int fields = 128, gliders = 4;
+  constexpr double lead = 2.0;
+  const CounterRng rng(77, RngDomain::user);
+  std::vector<double> ratio_lattice(fields), ratio_continuum(fields), difference(fields);
+  std::vector<int> time_mismatch(fields, 0);
+  // One field per iteration, in parallel: every field is independent and its
+  // results land in its own slots (no doctest assertion inside the region).
+  // Inside the region FourierWind::advance runs serially, which for N = 16
+  // is much faster than one parallel region per 0.5 s step.
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic)
+#endif
+  for (int f = 0; f < fields; ++f) {
+    const auto uf = static_cast<std::uint64_t>(f);
+    WindParams fp = wp;
+    fp.seed = 9000 + uf;
+    FourierWind wind(fp);
+    const double box = wind.box_length();
+    const Vec3 shift{box * rng.uniform(uf, 1), box * rng.uniform(uf, 2), box * rng.uniform(uf, 3)};
+    const Vec3 corners[gliders] = {{0.0, 0.0, 0.0}, {0.5, 0.5, 0.0}, {0.5, 0.0, 0.5}, {0.0, 0.5, 0.5}};
+    std::vector<GlidePath> paths;
+    std::vector<GaussianProcess<LatticeKernel>> gl;
+    std::vector<GaussianProcess<Tabulated<KolmogorovKernel>>> gc;
+    for (int g = 0; g < gliders; ++g) {
+      paths.emplace_back(5000 + gliders * uf + static_cast<std::uint64_t>(g),
+                         shift + box * corners[g]);
+      gl.emplace_back(lattice, gp_params);
+      gc.emplace_back(continuum, gp_params);
+    }
+    std::vector<Vec3> xs(gliders), ws(gliders);
+    for (int i = 0; i < gp_params.memory; ++i) {
+      if (i > 0) {
+        for (auto& p : paths) p.advance();
+        wind.advance(0.5);
+      }
+      if (std::abs(wind.time() - paths[0].t) > 1e-12) time_mismatch[f] = 1;
+      for (int g = 0; g < gliders; ++g) xs[g] = paths[g].x;
+      wind.velocities(xs, ws);
+      for (int g = 0; g < gliders; ++g) {
+        gl[g].observe(paths[g].t, xs[g], ws[g]);
+        gc[g].observe(paths[g].t, xs[g], ws[g]);
+      }
+    }
+    wind.advance(lead);
+    const double t = paths[0].t + lead;
+    std::vector<Vec3> targets, truth(2 * gliders);
+    for (int g = 0; g < gliders; ++g) {
+      const std::uint64_t q = gliders * uf + static_cast<std::uint64_t>(g);
+      targets.push_back(paths[g].x + lead * paths[g].velocity());
+      targets.push_back(paths[g].x +
+                        2.0 * Vec3{rng.normal(q, 4), rng.normal(q, 5), rng.normal(q, 6)});
+    }
+    wind.velocities(targets, truth);
+    double rl = 0.0, rc = 0.0;
+    for (int j = 0; j < 2 * gliders; ++j) {
+      const auto& l = gl[static_cast<std::size_t>(j / 2)];
+      const auto& c = gc[static_cast<std::size_t>(j / 2)];
+      rl += norm_squared(l.predict(t, targets[j]) - truth[j]) / l.variance(t, targets[j]);
+      rc += norm_squared(c.predict(t, targets[j]) - truth[j]) / c.variance(t, targets[j]);
+    }
+    rl /= 6.0 * gliders;
+    rc /= 6.0 * gliders;
+    ratio_lattice[f] = rl;
+    ratio_continuum[f] = rc;
+    difference[f] = rc - rl;
+  }
+  CHECK(std::count(time_mismatch.begin(), time_mismatch.end(), 1) == 0);
+  const test::MeanSe l = test::mean_se(ratio_lattice);
+  const test::MeanSe c = test::mean_se(ratio_continuum);
+  const test::MeanSe d = test::mean_se(difference);
+  MESSAGE("E[error^2 / variance], " << fields << " fields x " << gliders
+                                    << " gliders: LatticeKernel " << l.mean << " +- " << l.se
+                                    << ", KolmogorovKernel " << c.mean << " +- " << c.se
+                                    << ", paired difference " << d.mean << " +- " << d.se);
+  // Measured 1.062 +- 0.028 here (1024 fields: 1.015 +- 0.010).
+  CHECK(std::abs(l.mean - 1.0) <= 4.0 * l.se);
+  // The continuum prior (less correlated than the lattice's: K = 1/2 at a
+  // shorter distance) over-states the variance: measured 0.785 +- 0.021,
+  // paired difference -0.277 +- 0.010 (1024 fields: 0.739 +- 0.008 and
+  // -0.276 +- 0.004), i.e. ~27 SE; asserted at 5 SE.
+  CHECK(c.mean <= 1.0 - 5.0 * c.se);
+  CHECK(d.mean <= -5.0 * d.se);
 }
