@@ -665,3 +665,122 @@ TEST_CASE("FullInformationParams: bad values throw naming the parameter") {
   FullInformationParams ok;
   CHECK_NOTHROW(ok.validate());
 }
+
+TEST_CASE("FullInformation end to end: ModeDecay's squared error is variance(s), below ScalarDecay's") {
+  // N = 16, tau_c = 16 s, sigma = 1 m/s, default lattice path (32^3,
+  // tricubic). Per field (its own seed): the predictors are updated at t0,
+  // a copy of the field is advanced by the exact OU transition (advance(s):
+  // the truth), and the squared error at 128 random points x 3 components is
+  // divided by ModeDecay's variance(s). The error of the exact conditional
+  // mean is the innovation sum_n (c_n(t0 + s) - c_n(t0) e^(-s / tau_n))
+  // e^(i k_n . x), whose variance per component is exactly
+  // sum_n P_n (1 - e^(-2 s / tau_n)); the lattice adds its interpolation
+  // error (1.34% of sigma at lead 0, less at s > 0: ~1e-4 sigma^2, 0.1% of
+  // variance(2 s)), far below the standard error. Points of one field share
+  // its innovation field, so they are averaged per field and the standard
+  // errors come from the independent per-field means (thresholds: 4 SE).
+  // ScalarDecay predicts K_c(s) w(x, t0) with the continuum K_c(s) =
+  // KolmogorovKernel::time_decay(s); its expected squared error in this
+  // field is sigma^2 (1 - 2 K_c K_l + K_c^2), K_l(s) = sum_n P_n e^(-s/tau_n)
+  // / sigma^2 the lattice's own decay (LatticeKernel::time_decay), and its
+  // excess over ModeDecay's is sum_n P_n (e^(-s/tau_n) - K_c)^2 > 0: 0.67%
+  // of variance(s) at 2 s, 2.1% at 8 s. Measured with 512 fields: 0.66% +-
+  // 0.06% and 2.10% +- 0.11% on the direct path, 0.40% +- 0.06% and 1.89% +-
+  // 0.11% on the lattice (the interpolation error lives in the high modes,
+  // where the two means differ, and is correlated with their difference).
+  // At 2 s that is ~3 SE of this test's 128 fields: only the 8 s excess is
+  // asserted (>= 5 SE; measured 7.4 SE); at 2 s it is printed. (ScalarDecay's
+  // own variance(s), sigma^2 (1 - K_c^2), is the continuum's: in this field
+  // it overstates the measured error, 0.116 vs 0.101 sigma^2 at 2 s; printed.)
+  WindParams wp;
+  wp.n = 16;
+  wp.tau_c = 16.0;
+  const double leads[2] = {wp.scales.time_to_nd(2.0), wp.scales.time_to_nd(8.0)};
+  constexpr int fields = 128, points = 128;
+  const double sigma2 = KolmogorovKernel(wp).variance();
+  const double kc[2] = {KolmogorovKernel(wp).time_decay(leads[0]),
+                        KolmogorovKernel(wp).time_decay(leads[1])};
+  const double kl[2] = {LatticeKernel(wp).time_decay(leads[0]),
+                        LatticeKernel(wp).time_decay(leads[1])};
+  // Per field and lead: ModeDecay error^2 / variance(s), ScalarDecay
+  // error^2 / its expected value, and the paired excess (ScalarDecay minus
+  // ModeDecay squared error) / ModeDecay's variance(s).
+  std::vector<double> mode_ratio[2], scalar_ratio[2], excess[2];
+  for (int l = 0; l < 2; ++l) {
+    mode_ratio[l].assign(fields, 0.0);
+    scalar_ratio[l].assign(fields, 0.0);
+    excess[l].assign(fields, 0.0);
+  }
+  double mode_variance[2] = {0.0, 0.0}, scalar_variance[2] = {0.0, 0.0};
+  std::vector<int> bad(fields, 0);
+  // One field per iteration, in parallel (independent fields, results in
+  // their own slots, no doctest assertion inside the region; update() and
+  // advance() then run serially, much faster than their own parallel
+  // regions at N = 16). Each thread keeps one pair of predictors and
+  // update()s it with every field.
+#if defined(_OPENMP)
+#pragma omp parallel
+#endif
+  {
+    const FourierWind first(wp);
+    ModeFi mode(first);
+    ScalarFi scalar(first);
+#if defined(_OPENMP)
+#pragma omp single
+#endif
+    for (int l = 0; l < 2; ++l) {
+      mode_variance[l] = mode.variance(mode.time() + leads[l], {});
+      scalar_variance[l] = scalar.variance(scalar.time() + leads[l], {});
+    }
+#if defined(_OPENMP)
+#pragma omp for schedule(dynamic)
+#endif
+    for (int f = 0; f < fields; ++f) {
+      WindParams fp = wp;
+      fp.seed = 700 + static_cast<std::uint64_t>(f);
+      const FourierWind wind(fp);
+      mode.update(wind);
+      scalar.update(wind);
+      const auto xs = test::random_points(points, wind.box_length(), 800 + f);
+      FourierWind future = wind;
+      std::vector<Vec3> truth(points);
+      double advanced = 0.0;
+      for (int l = 0; l < 2; ++l) {
+        future.advance(leads[l] - advanced);  // exact OU transition: any step
+        advanced = leads[l];
+        future.velocities(xs, truth);
+        const double t = mode.time() + leads[l];
+        const auto ms = mode.at_time(t);
+        const auto ss = scalar.at_time(t);
+        if (ms.variance({}) != mode_variance[l] || std::abs(future.time() - t) > 1e-12) bad[f] = 1;
+        double em = 0.0, es = 0.0;
+        for (int i = 0; i < points; ++i) {
+          em += norm_squared(ms.predict(xs[i]) - truth[i]);
+          es += norm_squared(ss.predict(xs[i]) - truth[i]);
+        }
+        em /= 3.0 * points;
+        es /= 3.0 * points;
+        mode_ratio[l][f] = em / mode_variance[l];
+        scalar_ratio[l][f] = es / (sigma2 * (1.0 - 2.0 * kc[l] * kl[l] + kc[l] * kc[l]));
+        excess[l][f] = (es - em) / mode_variance[l];
+      }
+    }
+  }
+  CHECK(std::count(bad.begin(), bad.end(), 1) == 0);
+  for (int l = 0; l < 2; ++l) {
+    CAPTURE(leads[l]);
+    const test::MeanSe m = test::mean_se(mode_ratio[l]);
+    const test::MeanSe s = test::mean_se(scalar_ratio[l]);
+    const test::MeanSe d = test::mean_se(excess[l]);
+    MESSAGE("lead " << leads[l] << " t_c: ModeDecay variance(s) = " << mode_variance[l] / sigma2
+                    << " sigma^2, E[error^2] / variance(s) = " << m.mean << " +- " << m.se
+                    << "; ScalarDecay variance(s) = " << scalar_variance[l] / sigma2
+                    << " sigma^2, expected error^2 " << 1.0 - 2.0 * kc[l] * kl[l] + kc[l] * kc[l]
+                    << " sigma^2, measured / expected " << s.mean << " +- " << s.se
+                    << "; paired excess (ScalarDecay - ModeDecay) / variance(s) " << d.mean
+                    << " +- " << d.se);
+    CHECK(std::abs(m.mean - 1.0) <= 4.0 * m.se);
+    CHECK(std::abs(s.mean - 1.0) <= 4.0 * s.se);
+    if (l == 1) CHECK(d.mean >= 5.0 * d.se);
+  }
+}
