@@ -836,3 +836,29 @@ TEST_CASE("study projection: CPU time from a calibration flight, disk from its f
     if (e.path().extension() == ".csv") bytes += static_cast<double>(fs::file_size(e.path()));
   CHECK(p.disk_bytes == doctest::Approx(bytes).epsilon(0.2));
 }
+
+TEST_CASE("study series = false: no time series, the same results, resumable") {
+  TempDir tmp;
+  StudyConfig a = tiny(tmp.path / "with_series");
+  a.kinds = {GliderKind::random, GliderKind::partial};
+  a.memory = {2.0};
+  StudyConfig b = a;
+  b.out = tmp.path / "without";
+  b.series = false;
+  for (const StudyConfig* c : {&a, &b}) {
+    for (const Task& t : prepare_output(*c, false)) write_task(*c, run_task(*c, t));
+    (void)write_results(*c);
+  }
+  for (const Task& t : tasks(b)) {
+    CAPTURE(t.id());
+    CHECK(task_finished(b, t));
+    CHECK(!fs::exists(series_file(b, t)));
+    CHECK(fs::exists(series_file(a, t)));
+  }
+  CHECK(read_file(a.out / "summary.csv") == read_file(b.out / "summary.csv"));
+  CHECK(read_file(a.out / "gliders.csv") == read_file(b.out / "gliders.csv"));
+  CHECK(read_file(b.out / "config.toml").find("series = false") != std::string::npos);
+  // Runs with series keep the config.toml of before the key existed.
+  CHECK(read_file(a.out / "config.toml").find("series =") == std::string::npos);
+  CHECK(prepare_output(b, true).empty());  // nothing left to run
+}

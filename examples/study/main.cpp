@@ -269,6 +269,11 @@ int main(int argc, char** argv) {
   auto* o_grid = app.add_option("--wind-grid", wind_grid,
                                 "spacing [m] of the planner's local wind grid, 0: off (default; "
                                 "docs/planning.md#wind-grid)");
+  bool series = true;
+  auto* o_series = app.add_option("--series", series,
+                                  "true (default): write each task's time series "
+                                  "(<id>.series.csv); false: only the per-glider results, for "
+                                  "large sweeps (the same rates and tables)");
   auto* o_seed = app.add_option("--seed", seed, "seed of fields, starts and planners (default 1)");
   auto* o_record =
       app.add_option("--record-interval", record_interval,
@@ -286,6 +291,10 @@ int main(int argc, char** argv) {
   auto* o_stop = app.add_option("--stop-after", stop_after_text,
                                 "exit with code 3 after finishing this many tasks (per process) "
                                 "while others remain: simulates an interruption (tests)");
+
+  for (CLI::Option* o : {o_fields, o_gliders, o_n, o_playouts, o_depth, o_batch, o_seed, o_threads,
+                         o_stop})
+    o->type_name("INT");
 
   const auto say = [&](const std::string& text) {
     if (ranks.root())
@@ -392,6 +401,8 @@ int main(int argc, char** argv) {
     if (o_seed->count())
       config.seed = static_cast<std::uint64_t>(
           parse_integer("seed", seed, 0, std::numeric_limits<long long>::max()));
+    if (o_series->count())
+      config.series = series;
     if (o_record->count())
       config.flight.record_interval = record_interval;
     if (o_threads->count())

@@ -254,6 +254,10 @@ struct StudyConfig {
   std::uint64_t seed = 1;
   int threads = 0;  // OpenMP threads, 0: OpenMP's default (results do not depend on it)
   std::filesystem::path out = "study_out";
+  // Key series: write each task's time series (<id>.series.csv, ~1 MB per
+  // task of 10 gliders x 500 s). false: only the per-glider results, for
+  // large sweeps whose files are kept (the rates and the fit are the same).
+  bool series = true;
   DynamicsKind dynamics = DynamicsKind::glider;  // key dynamics
   // The sailplane's polar and wing loading (keys sailplane-cd0, sailplane-k,
   // wing-loading); its bank control and timing are the preset's, those of
@@ -656,9 +660,11 @@ inline void write_glider_results(const StudyConfig& c, const Task& t,
   w.commit();
 }
 
-// The series first, the per-glider file last: it marks the task finished.
+// The series first (unless series = false), the per-glider file last: it
+// marks the task finished.
 inline void write_task(const StudyConfig& c, const TaskResult& r) {
-  write_series(c, r.task, r.tracks);
+  if (c.series)
+    write_series(c, r.task, r.tracks);
   write_glider_results(c, r.task, r.gliders);
 }
 
@@ -696,10 +702,12 @@ inline void write_task(const StudyConfig& c, const TaskResult& r) {
   return out;
 }
 
-// Finished: the per-glider file parses with G rows and the series exists.
+// Finished: the per-glider file parses with G rows and the series exists
+// (when series are written).
 [[nodiscard]] inline bool task_finished(const StudyConfig& c, const Task& t) {
   std::error_code ec;
-  return std::filesystem::is_regular_file(series_file(c, t), ec) && read_task(c, t).has_value();
+  return (!c.series || std::filesystem::is_regular_file(series_file(c, t), ec)) &&
+         read_task(c, t).has_value();
 }
 
 // One line "task,rank,wall_s" per task actually run (one write of a short
@@ -739,6 +747,8 @@ inline void append_run_log(const StudyConfig& c, const Task& t, int rank, double
     planner_keys += "batch = " + std::to_string(c.planner.batch) + "\n";
   if (c.planner.wind_grid.spacing != 0.0)
     planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
+  if (!c.series)
+    planner_keys += "series = false\n";
   std::string sailplane_keys;
   if (c.dynamics == DynamicsKind::sailplane)
     sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
@@ -1157,7 +1167,9 @@ struct RunProjection {
       const TaskResult r = run_task(cal, t);
       const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       write_task(cal, r);
-      const double series = static_cast<double>(std::filesystem::file_size(series_file(cal, t)));
+      const double series =
+          config.series ? static_cast<double>(std::filesystem::file_size(series_file(cal, t)))
+                        : 0.0;
       const double glider_file = static_cast<double>(std::filesystem::file_size(task_file(cal, t)));
       const double rate = cpu / (cal.gliders * cal.duration);
       std::string id = t.configuration.id();
