@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Render the outputs of examples/study (a sweep's output directory).
+"""Render the outputs of apps/study (a sweep's output directory).
 
 usage: study.py <study out dir> <figures dir> [--prefix NAME]
 writes, when the sweep holds the data for them:

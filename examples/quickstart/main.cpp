@@ -7,7 +7,7 @@
 //   partial  plans by MCTS on a Gaussian process over its own last M samples.
 // Prints each glider's climb rate (slope of altitude) and energy gain (slope
 // of the energy height V^2 / 2g + z), in m/s, fitted after the first fifth
-// of the flight; the study's statistics use 200-500 s (examples/study).
+// of the flight; the study's statistics use 200-500 s (apps/study).
 //
 // --dynamics sailplane flies the Sailplane (bank and c_L control) instead
 // of the paper's glider (docs/dynamics.md).

@@ -25,7 +25,6 @@
 #include "soaring/sim/gliders.hpp"
 #include "soaring/sim/pilots.hpp"
 #include "soaring/sim/statistics.hpp"
-#include "soaring/sim/study.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/diagnostics.hpp"
 #include "soaring/wind/fourier_wind.hpp"

@@ -1,5 +1,5 @@
 // libFuzzer target for the study's config-file check and the key parsers
-// (soaring/sim/config_text.hpp): any input either passes or is rejected with
+// (soaring/study/text.hpp): any input either passes or is rejected with
 // soaring::invalid_argument; no crash, hang, leak or sanitizer report.
 // Built and run by tests/fuzz/run.sh (clang's libFuzzer, Debian
 // libclang-rt-14-dev); .ci/run runs it for 30 s.
@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "soaring/sim/config_text.hpp"
+#include "soaring/study/text.hpp"
 
 namespace {
 

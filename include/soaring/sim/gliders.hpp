@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "soaring/dynamics/bank.hpp"
 #include "soaring/dynamics/concepts.hpp"
@@ -46,27 +47,45 @@ using PartialPilot = PartialPilotOf<Glider>;
 using FullPilot = FullPilotOf<Glider>;
 using StudyFlight = StudyFlightOf<Glider>;
 
-// The paper's kernel, tabulated over the distances and lags a planner meets:
-// r up to the half box diagonal (beyond it the kernel is ~0; lookups there
-// fall back to the quadrature and are counted), t up to the memory span plus
-// the planning horizon plus one interval.
-inline PartialKernel partial_kernel_table(const WindParams& wind, const BankControlParams& glider,
-                                          const MctsParams& planner, int memory,
-                                          double sample_interval = 0.5) {
+// A kernel tabulated over the distances and lags a planner meets: r up to
+// the half box diagonal (beyond it the kernel is ~0; lookups there fall back
+// to the kernel itself and are counted), t up to the memory span plus the
+// planning horizon plus one interval.
+template <class K>
+Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind,
+                                   const BankControlParams& glider, const MctsParams& planner,
+                                   int memory, double sample_interval = 0.5) {
   const Scales& sc = wind.scales;
   const double r_max = sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0;
   const double t_max = sc.time_to_nd(memory * sample_interval +
                                      (planner.depth + 1) * glider.decision_interval);
-  return PartialKernel(KolmogorovKernel(wind), r_max, t_max);
+  return Tabulated<K>(std::move(kernel), r_max, t_max);
+}
+// The same for a model's own decision interval.
+template <class K, Dynamics D>
+Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind, const D& dynamics,
+                                   const MctsParams& planner, int memory,
+                                   double sample_interval = 0.5) {
+  BankControlParams timing;
+  timing.decision_interval = dynamics.decision_interval();
+  return planning_kernel_table(std::move(kernel), wind, timing, planner, memory,
+                               sample_interval);
+}
+
+// The paper's kernel, tabulated for planning (planning_kernel_table).
+inline PartialKernel partial_kernel_table(const WindParams& wind, const BankControlParams& glider,
+                                          const MctsParams& planner, int memory,
+                                          double sample_interval = 0.5) {
+  return planning_kernel_table(KolmogorovKernel(wind), wind, glider, planner, memory,
+                               sample_interval);
 }
 // The same for a model's own decision interval.
 template <Dynamics D>
 PartialKernel partial_kernel_table(const WindParams& wind, const D& dynamics,
                                    const MctsParams& planner, int memory,
                                    double sample_interval = 0.5) {
-  BankControlParams timing;
-  timing.decision_interval = dynamics.decision_interval();
-  return partial_kernel_table(wind, timing, planner, memory, sample_interval);
+  return planning_kernel_table(KolmogorovKernel(wind), wind, dynamics, planner, memory,
+                               sample_interval);
 }
 
 // A full-information predictor whose horizon covers the planner's.

@@ -3,7 +3,7 @@
 
 usage: paired.py <run A dir> <run B dir>
 
-Both directories are outputs of examples/study with the same configuration
+Both directories are outputs of apps/study with the same configuration
 apart from the planner (same seed, fields, gliders, kinds). For every glider
 kind and memory present in both, prints the mean climb rate of A and of B,
 the mean and standard error of the per-glider difference B - A, and the

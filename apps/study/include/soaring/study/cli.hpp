@@ -1,9 +1,11 @@
-// study: the experiment of the study (docs/model.md#the-experiment), one configuration or a sweep.
+#pragma once
+// The study program's command line (docs/reproducing.md#the-driver): the
+// experiment of the study (docs/model.md#the-experiment), one configuration or a sweep.
 //
 // A sweep is tau_c list x (random, partial information x memory list, full
 // information), each configuration flown in F independent fields with G
 // gliders each. The work is split into independent (configuration, field)
-// tasks (soaring/sim/study.hpp); each finished task is two files under
+// tasks (soaring/study/tasks.hpp); each finished task is two files under
 // <out>/tasks/, written atomically, so an interrupted sweep continues with
 // --resume and never loses, corrupts or repeats a finished task. At the end
 // the summary (<out>/summary.csv, gliders.csv) and the study's two tables
@@ -16,9 +18,15 @@
 //
 // Exit codes: 0 done, 1 a task failed, 2 bad configuration (nothing was
 // run), 3 stopped by --stop-after (continue with --resume).
+//
+// soaring::study::cli(argc, argv) is the whole program: apps/study/main.cpp
+// calls it, and so can a program that registers glider kinds of its own
+// first (soaring/study/kinds.hpp; docs/reproducing.md#adding-a-glider-kind).
+// MPI is used when the including translation unit defines SOARING_HAVE_MPI
+// (the study_mpi target).
 
 #include <CLI/CLI.hpp>
-#include <soaring/soaring.hpp>
+#include <soaring/study/study.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -42,7 +50,9 @@
 #include <omp.h>
 #endif
 
-namespace {
+namespace soaring::study {
+
+namespace cli_detail {
 
 constexpr int exit_failure = 1;
 constexpr int exit_config = 2;
@@ -165,7 +175,18 @@ class Counters {
 #endif
 };
 
-std::string clock_text(double seconds) {
+// The registered glider kinds, one line each, for --help.
+inline std::string kinds_text() {
+  std::string s = "Glider kinds (--kinds; a kind with memory is flown once per --memory):\n";
+  for (const std::string& name : glider_kind_names()) {
+    const GliderKind& k = find_glider_kind(name);
+    s += "  " + name + std::string(name.size() < 16 ? 16 - name.size() : 1, ' ') +
+         k.description + "\n";
+  }
+  return s;
+}
+
+inline std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0)
     return "?";
   const auto s = static_cast<long long>(seconds + 0.5);
@@ -174,10 +195,13 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
-}  // namespace
+}  // namespace cli_detail
 
-int main(int argc, char** argv) {
-  using namespace soaring;
+// The study program: parses the command line and the config file, runs the
+// tasks still to run (under MPI: spread over the ranks), writes the summary.
+// Returns the exit code.
+inline int cli(int argc, char** argv) {
+  using namespace cli_detail;
   Ranks ranks(argc, argv);
 
   CLI::App app{
@@ -200,7 +224,8 @@ int main(int argc, char** argv) {
       "                               updraft_m, gust_m every record-interval\n"
       "  <out>/tasks/runs.log         task, rank, wall_s of every task run\n"
       "Task ids: tau64_partial_tm10_f0, frozen_random_f3, ... A task is finished when its\n"
-      "<id>.csv exists; --resume reruns only unfinished tasks.");
+      "<id>.csv exists; --resume reruns only unfinished tasks.\n" +
+      kinds_text());
   app.set_config("--config", "", "read keys from this TOML-style file (unknown keys are errors)");
   app.allow_config_extras(false);
 
@@ -242,7 +267,9 @@ int main(int argc, char** argv) {
                                   "an integer; default 2,5,10,15,20,25)")
                        ->delimiter(',');
   auto* o_kinds =
-      app.add_option("--kinds", kind_list, "glider kinds: random,partial,full (default all three)")
+      app.add_option("--kinds", kind_list,
+                     "glider kinds, comma-separated, in table order (default random,partial,full;"
+                     " the kinds are listed below)")
           ->delimiter(',');
   auto* o_fields =
       app.add_option("--fields", fields, "independent wind fields per configuration (default 10)");
@@ -535,3 +562,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace soaring::study

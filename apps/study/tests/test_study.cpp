@@ -1,8 +1,8 @@
-// The study driver's library part (sim/study.hpp, docs/reproducing.md): configuration
+// The study application's library (soaring/study/, docs/reproducing.md): configuration
 // checks, tasks and seeds, the climb-rate and efficiency statistics, the
 // summary files and tables, and the resume logic. The program-level tests
 // (an interrupted and resumed sweep, MPI, bad command lines) are in
-// examples/study/CMakeLists.txt.
+// apps/study/CMakeLists.txt.
 
 #include <doctest/doctest.h>
 
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "soaring/sim/study.hpp"
+#include "soaring/study/study.hpp"
 #include "support.hpp"
 
 #if defined(_OPENMP)
@@ -26,6 +26,7 @@
 #endif
 
 using namespace soaring;
+using namespace soaring::study;
 namespace fs = std::filesystem;
 
 namespace {
@@ -174,7 +175,7 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
       {"empty kinds", [](StudyConfig& c) { c.kinds.clear(); }, "kinds"},
       {"kinds twice",
        [](StudyConfig& c) {
-         c.kinds = {GliderKind::full, GliderKind::full};
+         c.kinds = {"full", "full"};
        },
        "kinds"},
       {"unknown preset", [](StudyConfig& c) { c.preset = "nonsense"; }, "preset"},
@@ -248,7 +249,7 @@ TEST_CASE(
 
   const std::vector<std::string> kinds{"random,partial", "full"};
   CHECK(parse_kind_list(kinds) ==
-        std::vector<GliderKind>{GliderKind::random, GliderKind::partial, GliderKind::full});
+        std::vector<std::string>{"random", "partial", "full"});
   const std::vector<std::string> bad_kind{"random,greedy"};
   CHECK(key_of([&] { (void)parse_kind_list(bad_kind); }) == "kinds");
   CHECK(key_of([&] { (void)parse_kind_list(empty_item); }) == "kinds");
@@ -258,7 +259,7 @@ TEST_CASE("study tasks: fixed order, stable ids, memory M = t_m / 0.5 s") {
   StudyConfig c = tiny();
   c.tau_c = {64.0, WindParams::frozen};
   c.memory = {2.0, 10.0};
-  c.kinds = {GliderKind::random, GliderKind::partial, GliderKind::full};
+  c.kinds = {"random", "partial", "full"};
   c.fields = 2;
   const auto confs = configurations(c);
   REQUIRE(confs.size() == 2 * 4);
@@ -283,7 +284,7 @@ TEST_CASE("study tasks: fixed order, stable ids, memory M = t_m / 0.5 s") {
   CHECK(all[4].configuration.t_m == 10.0);
   CHECK(all[0].configuration.memory == 0);
   CHECK(all[6].configuration.memory == 0);
-  StudyConfiguration odd{12.5, GliderKind::partial, 2.5, 5};
+  StudyConfiguration odd{12.5, "partial", 2.5, 5};
   CHECK(odd.id() == "tau12.5_partial_tm2.5");
   // The same sweep enumerates the same tasks (ids are file names of a resume).
   const auto again = tasks(c);
@@ -421,15 +422,11 @@ TEST_CASE(
   const double se = std::sqrt(ss / 5.0) / std::sqrt(6.0);  // SD (n - 1) / sqrt(n), n = 6
   const auto base = [](const StudyConfiguration& k) {
     const double shift = std::isinf(k.tau_c) ? 0.1 : 0.0;
-    switch (k.kind) {
-      case GliderKind::random:
-        return -0.8 + shift;
-      case GliderKind::full:
-        return 0.4 + shift;
-      case GliderKind::partial:
-        return -0.8 + 1.2 * (k.t_m == 2.0 ? 0.25 : 0.5) + shift;
-    }
-    return 0.0;
+    if (k.kind == "random")
+      return -0.8 + shift;
+    if (k.kind == "full")
+      return 0.4 + shift;
+    return -0.8 + 1.2 * (k.t_m == 2.0 ? 0.25 : 0.5) + shift;  // partial
   };
   for (const Task& t : tasks(c)) {
     std::vector<GliderResult> g;
@@ -454,19 +451,16 @@ TEST_CASE(
     CHECK(s.energy_gain == doctest::Approx(base(s.configuration) + 0.1).epsilon(1e-12));
     CHECK(s.drag == doctest::Approx(-0.7));
     CHECK(s.gust == doctest::Approx(0.1));
-    switch (s.configuration.kind) {
-      case GliderKind::random:
-        CHECK(s.efficiency == 0.0);
-        CHECK(std::isnan(s.efficiency_se));
-        break;
-      case GliderKind::full:
-        CHECK(s.efficiency == 1.0);
-        CHECK(std::isnan(s.efficiency_se));
-        break;
-      case GliderKind::partial:
-        CHECK(s.efficiency == doctest::Approx(s.configuration.t_m == 2.0 ? 0.25 : 0.5));
-        CHECK(s.efficiency_se == doctest::Approx(se / 1.2));
-        break;
+    if (s.configuration.kind == "random") {
+      CHECK(s.efficiency == 0.0);
+      CHECK(std::isnan(s.efficiency_se));
+    } else if (s.configuration.kind == "full") {
+      CHECK(s.efficiency == 1.0);
+      CHECK(std::isnan(s.efficiency_se));
+    } else {
+      REQUIRE(s.configuration.kind == "partial");
+      CHECK(s.efficiency == doctest::Approx(s.configuration.t_m == 2.0 ? 0.25 : 0.5));
+      CHECK(s.efficiency_se == doctest::Approx(se / 1.2));
     }
   }
   // summary.csv: header with units, one row per configuration in order.
@@ -508,10 +502,10 @@ TEST_CASE(
   CHECK(ft.find("| 16 s |") < ft.find("| frozen |"));
   // Without full-information gliders there is no efficiency.
   StudyConfig nf = c;
-  nf.kinds = {GliderKind::random, GliderKind::partial};
+  nf.kinds = {"random", "partial"};
   std::vector<ConfigurationSummary> partial_only;
   for (const auto& s : summary)
-    if (s.configuration.kind != GliderKind::full)
+    if (s.configuration.kind != "full")
       partial_only.push_back(s);
   for (auto& s : partial_only)
     s.efficiency = s.efficiency_se = std::numeric_limits<double>::quiet_NaN();
@@ -525,7 +519,7 @@ TEST_CASE(
   TempDir dir;
   StudyConfig c = tiny(dir.path / "out");
   c.tau_c = {16.0};
-  c.kinds = {GliderKind::random};
+  c.kinds = {"random"};
   c.fields = 4;
   c.duration = 2.0;
   c.t0 = 0.0;
@@ -624,7 +618,7 @@ TEST_CASE("study run_task: results do not depend on the thread count") {
   std::vector<Task> pick;
   for (const Task& t : all)
     if (t.field == 0 && t.configuration.tau_c == 16.0 &&
-        (t.configuration.kind == GliderKind::full || t.configuration.memory == 10))
+        (t.configuration.kind == "full" || t.configuration.memory == 10))
       pick.push_back(t);
   REQUIRE(pick.size() == 2);
 #if defined(_OPENMP)
@@ -709,7 +703,7 @@ TEST_CASE("study run_task flies the configured dynamics") {
   // records hold its c_L levels and it flies 2-3 times faster (start at
   // 26.7 m/s against 10 m/s), so it covers more ground in 6 s.
   StudyConfig c = tiny();
-  c.kinds = {GliderKind::random, GliderKind::partial};
+  c.kinds = {"random", "partial"};
   c.validate();
   const Task task = tasks(c).front();
   const TaskResult g = run_task(c, task);
@@ -739,7 +733,7 @@ TEST_CASE("study run_task flies the configured dynamics") {
   // The partial-information task runs with the sailplane too.
   const auto all = tasks(c);
   const auto partial_it = std::find_if(all.begin(), all.end(), [](const Task& t) {
-    return t.configuration.kind == GliderKind::partial;
+    return t.configuration.kind == "partial";
   });
   REQUIRE(partial_it != all.end());
   const Task partial = *partial_it;
@@ -812,7 +806,7 @@ TEST_CASE("study config files: malformed lines and keys given twice are rejected
 TEST_CASE("study projection: CPU time from a calibration flight, disk from its files") {
   TempDir tmp;
   StudyConfig c = tiny(tmp.path / "never");
-  c.kinds = {GliderKind::random, GliderKind::partial};
+  c.kinds = {"random", "partial"};
   c.memory = {2.0};
   const RunProjection p = project_run(c, 2.0);
   // 2 tau_c x 2 configurations x 2 fields.
@@ -840,7 +834,7 @@ TEST_CASE("study projection: CPU time from a calibration flight, disk from its f
 TEST_CASE("study series = false: no time series, the same results, resumable") {
   TempDir tmp;
   StudyConfig a = tiny(tmp.path / "with_series");
-  a.kinds = {GliderKind::random, GliderKind::partial};
+  a.kinds = {"random", "partial"};
   a.memory = {2.0};
   StudyConfig b = a;
   b.out = tmp.path / "without";

@@ -1,13 +1,16 @@
 #pragma once
-// The text side of the study's configuration: splitting and trimming, whole-
-// string numbers, integer keys written in digits, and the line-by-line check
-// of a --config file (a key given twice, malformed lines, unclosed lists or
-// quotes). Standard library only, so that the fuzz target
-// (tests/fuzz/config_fuzz.cpp) builds it alone.
+// The text side of the study: splitting and trimming, whole-string numbers,
+// integer keys written in digits, the line-by-line check of a --config file
+// (a key given twice, malformed lines, unclosed lists or quotes), and the
+// number formats of its files. Standard library only (and the library's
+// error type), so that the fuzz target (tests/fuzz/config_fuzz.cpp) builds
+// it alone.
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -105,7 +108,11 @@ inline void check_config_text(std::string_view text, const std::string& file) {
     line = trim(line);
     if (line.empty())
       continue;
-    const std::string shown = "'" + trim(raw) + "' (" + where + ")";
+    std::string shown = "'";  // (appended: GCC 12 -O3 warns wrongly on "'" + std::string)
+    shown += trim(raw);
+    shown += "' (";
+    shown += where;
+    shown += ")";
     if (quote != 0)
       detail::throw_invalid("config", shown, "a value whose quotes are closed on its line");
     const auto eq = line.find('=');
@@ -149,6 +156,60 @@ inline void check_config_text(std::string_view text, const std::string& file) {
                               "each key at most once in a config file");
     seen.emplace_back(key, number);
   }
+}
+
+// Shortest text that reads back to the same double ("16", "2.5", "inf"):
+// used in ids, file names and config.toml, so they never depend on a
+// printf precision.
+inline std::string shortest(double v) {
+  if (std::isinf(v))
+    return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v))
+    return "nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// Full precision for result files ("%.17g" round-trips); missing (NaN) is an
+// empty field.
+inline std::string csv_number(double v) {
+  if (std::isnan(v))
+    return "";
+  if (std::isinf(v))
+    return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Ten significant digits: the time series (sub-micrometre at 1 km, and
+// files 40% smaller than at full precision).
+inline std::string series_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+inline std::string bytes_text(double b) {
+  char buf[48];
+  if (b >= 1e9)
+    std::snprintf(buf, sizeof buf, "%.3g GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.3g MB", b / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g kB", b / 1e3);
+  return buf;
+}
+
+inline std::string join(const std::vector<std::string>& v, std::string_view sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i)
+      s += sep;
+    s += v[i];
+  }
+  return s;
 }
 
 }  // namespace soaring::detail::study

@@ -1,5 +1,5 @@
 # Program-level tests of the study driver (cmake -P), registered in
-# examples/study/CMakeLists.txt.
+# apps/study/CMakeLists.txt.
 #
 #   -DMODE=resume  STUDY, ARGS, WORK_DIR [, EXPECT_CONFIG=key=value]
 #       the sweep ARGS once (out A) and again with --stop-after 2 (exit 3),
@@ -14,6 +14,11 @@
 #       and resumed each time: the uninterrupted run's files, byte for byte.
 #   -DMODE=write_failure  the sweep with every file limited to 4 KiB (a
 #       failing write): exit 1, nothing marked finished; then --resume.
+#   -DMODE=clone   the sweep ARGS (with --series false, as a committed sweep)
+#       stopped after 3 tasks; its config.toml and finished task files copied
+#       to a new directory, as a fresh clone has them, and resumed there with
+#       --config <dir>/config.toml --resume: the uninterrupted run's summary,
+#       tables and task files byte for byte, each task run once.
 #   -DMODE=dry     the sweep ARGS with --dry-run: exit 0, the task list and
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=bad     also BAD_ARGS, KEY
@@ -105,7 +110,9 @@ function(expect_same_files a b)
   foreach(_t IN LISTS _ta)
     list(APPEND _files "tasks/${_t}")
     string(REGEX REPLACE "\\.csv$" ".series.csv" _s "${_t}")
-    list(APPEND _files "tasks/${_s}")
+    if(EXISTS "${a}/tasks/${_s}" OR EXISTS "${b}/tasks/${_s}")  # none with series = false
+      list(APPEND _files "tasks/${_s}")
+    endif()
   endforeach()
   foreach(_f IN LISTS _files)
     if(NOT EXISTS "${a}/${_f}" OR NOT EXISTS "${b}/${_f}")
@@ -358,6 +365,34 @@ elseif(MODE STREQUAL "dry")
   if(EXISTS "${WORK_DIR}/out")
     message(FATAL_ERROR "--dry-run wrote ${WORK_DIR}/out")
   endif()
+elseif(MODE STREQUAL "clone")
+  set(A "${WORK_DIR}/once")
+  set(B "${WORK_DIR}/stopped")
+  set(C "${WORK_DIR}/clone")
+  run(once "${STUDY}" ${ARGS} --out "${A}")
+  expect_rc(once 0)
+  finished_tasks("${A}" _all)
+  list(LENGTH _all _total)
+  run(stopped "${STUDY}" ${ARGS} --out "${B}" --stop-after 3)
+  expect_rc(stopped 3)
+  # What is committed: config.toml, the finished <id>.csv and runs.log.
+  finished_tasks("${B}" _done)
+  list(LENGTH _done _n_done)
+  if(NOT _n_done EQUAL 3)
+    message(FATAL_ERROR "expected 3 finished tasks in ${B}, found ${_done}")
+  endif()
+  file(MAKE_DIRECTORY "${C}/tasks")
+  file(COPY "${B}/config.toml" DESTINATION "${C}")
+  file(COPY "${B}/tasks/runs.log" DESTINATION "${C}/tasks")
+  foreach(_t IN LISTS _done)
+    file(COPY "${B}/tasks/${_t}" DESTINATION "${C}/tasks")
+  endforeach()
+  # The documented procedure: the recorded configuration, --resume (--out C
+  # overrides the recorded out, a comment in config.toml).
+  run(clone "${STUDY}" --config "${C}/config.toml" --out "${C}" --resume)
+  expect_rc(clone 0)
+  expect_same_files("${A}" "${C}")
+  expect_each_once("${C}" ${_total})
 else()
   message(FATAL_ERROR "study_test.cmake: unknown MODE '${MODE}'")
 endif()

@@ -1,9 +1,60 @@
-# The study driver (docs/reproducing.md, the header of main.cpp and --help).
-#   study      one process (OpenMP over the gliders of a task); always built;
-#   study_mpi  the same source under MPI (tasks spread over the ranks with
-#              dynamic load balancing); built when MPI is found.
-soaring_add_example(study SOURCES main.cpp)
-soaring_add_example(study_mpi SOURCES main.cpp MPI)
+# The study application (docs/reproducing.md): not part of the header-only
+# core. What it builds:
+#   soaring_study (soaring::study)  the study's compiled library: configuration,
+#                    glider kinds, tasks, task files and resume, summary and
+#                    tables (include/soaring/study/, src/);
+#   soaring_study_tests             its doctest suite (with SOARING_BUILD_TESTS);
+#   study            the driver: one process, OpenMP over the gliders of a task;
+#   study_mpi        the same under MPI (tasks spread over the ranks with
+#                    dynamic load balancing), when MPI is found;
+#   study_custom_kind  the driver with one more glider kind registered
+#                    (custom_kind.cpp, docs/reproducing.md#adding-a-glider-kind);
+# the programs with SOARING_BUILD_EXAMPLES (they need CLI11), and their
+# program-level tests (label "study") with SOARING_BUILD_TESTS as well.
+
+add_library(soaring_study STATIC
+  src/config.cpp src/files.cpp src/kinds.cpp src/run.cpp src/summary.cpp src/tasks.cpp)
+add_library(soaring::study ALIAS soaring_study)
+target_include_directories(soaring_study PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(soaring_study PUBLIC soaring::soaring PRIVATE soaring_dev_flags)
+
+if(SOARING_BUILD_TESTS)
+  find_package(doctest REQUIRED)
+  include(doctest)
+  set(_DOCTEST_DISCOVER_TESTS_SCRIPT "${PROJECT_SOURCE_DIR}/cmake/soaringDoctestAddTests.cmake")
+  add_executable(soaring_study_tests "${PROJECT_SOURCE_DIR}/tests/main.cpp" tests/test_study.cpp
+    tests/test_kinds.cpp)
+  target_include_directories(soaring_study_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+  target_link_libraries(soaring_study_tests PRIVATE soaring::study doctest::doctest soaring_dev_flags)
+  doctest_discover_tests(soaring_study_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS unit)
+endif()
+
+if(NOT SOARING_BUILD_EXAMPLES)
+  return()
+endif()
+
+find_package(CLI11 CONFIG REQUIRED)
+function(soaring_add_study_program name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "MPI" "" "SOURCES")
+  if(arg_MPI)
+    find_package(MPI COMPONENTS CXX)
+    if(NOT MPI_CXX_FOUND)
+      message(STATUS "soaring: MPI not found, '${name}' not built")
+      return()
+    endif()
+  endif()
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE soaring::study CLI11::CLI11 soaring_dev_flags)
+  if(arg_MPI)
+    target_link_libraries(${name} PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(${name} PRIVATE SOARING_HAVE_MPI=1)
+  endif()
+endfunction()
+soaring_add_study_program(study SOURCES main.cpp)
+soaring_add_study_program(study_mpi SOURCES main.cpp MPI)
+soaring_add_study_program(study_custom_kind SOURCES custom_kind.cpp)
 
 if(NOT SOARING_BUILD_TESTS)
   return()
@@ -38,6 +89,24 @@ add_test(NAME study.resume_sailplane
     "-DARGS=${_study_sail_arg}" "-DWORK_DIR=${_study_work}/resume_sailplane"
     -DEXPECT_CONFIG=dynamics=sailplane -P "${_study_script}")
 set_tests_properties(study.resume_sailplane PROPERTIES LABELS study TIMEOUT 300)
+
+# (a2) A kind registered by a program of its own (custom_kind.cpp): the same
+# sweep with the kind partial-se beside the built-in kinds runs, stops and
+# resumes identically (its tasks, tau16_partial-se_tm2_f0 ..., run once each).
+string(REPLACE ";" "|" _study_custom_arg
+  "--n;8;--gliders;2;--fields;2;--duration;12;--t0;4;--t1;12;--playouts;50;--depth;4;--tau-c;16;--memory;2,5;--kinds;random,partial-se,full;--seed;3;--threads;1")
+add_test(NAME study.custom_kind
+  COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study_custom_kind>"
+    "-DARGS=${_study_custom_arg}" "-DWORK_DIR=${_study_work}/custom_kind" -P "${_study_script}")
+set_tests_properties(study.custom_kind PROPERTIES LABELS study TIMEOUT 300)
+
+# (a3) A sweep continued on a fresh clone from its committed files (config.toml,
+# finished task files, runs.log; no time series): the uninterrupted summary.
+string(REPLACE ";" "|" _study_clone_arg "${_study_tiny};--series;false")
+add_test(NAME study.resume_from_committed
+  COMMAND "${CMAKE_COMMAND}" -DMODE=clone "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_clone_arg}" "-DWORK_DIR=${_study_work}/clone" -P "${_study_script}")
+set_tests_properties(study.resume_from_committed PROPERTIES LABELS study TIMEOUT 300)
 
 # (b) With MPI: 2 ranks give the 1-process files byte for byte (also after a
 # --stop-after / --resume cycle under MPI).

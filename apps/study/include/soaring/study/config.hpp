@@ -1,0 +1,108 @@
+#pragma once
+// The study's configuration (docs/reproducing.md#the-driver): every setting
+// in SI units, the presets `paper` and `reference`, and validate(), which
+// names the offending key (the name of the command-line flag without "--"
+// and of the config-file key) in a soaring::invalid_argument.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "soaring/dynamics/glider.hpp"
+#include "soaring/dynamics/sailplane.hpp"
+#include "soaring/plan/mcts.hpp"
+#include "soaring/sim/flight.hpp"
+#include "soaring/wind/params.hpp"
+
+namespace soaring::study {
+
+// The aircraft model every glider of a study flies (key "dynamics").
+enum class DynamicsKind { glider, sailplane };
+
+[[nodiscard]] std::string_view dynamics_name(DynamicsKind d) noexcept;
+// Parses "glider" or "sailplane"; throws naming "dynamics".
+[[nodiscard]] DynamicsKind parse_dynamics(std::string_view s);
+
+// Parses list items of `key`: numbers, and for tau-c also "inf" / "frozen"
+// (a frozen field). An empty list, or an empty item ("--memory ''",
+// "2,,5"), is rejected naming the key.
+[[nodiscard]] std::vector<double> parse_number_list(std::span<const std::string> items,
+                                                    std::string_view key, bool allow_frozen);
+// Glider kinds, comma-separated in any item; each must be registered
+// (soaring/study/kinds.hpp), else throws naming "kinds".
+[[nodiscard]] std::vector<std::string> parse_kind_list(std::span<const std::string> items);
+
+// Every setting of a study, SI units. Start from a preset
+// (StudyConfig::from_preset) and override keys; validate() before use.
+struct StudyConfig {
+  // Keys (command-line flag --<key>, config-file key <key>).
+  std::string preset = "paper";
+  std::vector<double> tau_c{16.0, 32.0, 64.0, 128.0, WindParams::frozen};  // tau-c [s]
+  std::vector<double> memory{2.0, 5.0, 10.0, 15.0, 20.0, 25.0};            // t_m [s]
+  // Registered glider kinds (soaring/study/kinds.hpp), in table order.
+  std::vector<std::string> kinds{"random", "partial", "full"};
+  int fields = 10;          // independent wind fields per configuration
+  int gliders = 20;         // gliders per field
+  double duration = 500.0;  // s of flight
+  double t0 = 200.0;        // s, start of the climb-rate fit window
+  double t1 = 500.0;        // s, its end (<= duration)
+  int n = 64;               // Fourier modes per axis
+  double sigma = 1.0;       // per-component RMS wind [m/s]
+  std::uint64_t seed = 1;
+  int threads = 0;  // OpenMP threads, 0: OpenMP's default (results do not depend on it)
+  std::filesystem::path out = "study_out";
+  // Key series: write each task's time series (<id>.series.csv, ~1 MB per
+  // task of 10 gliders x 500 s). false: only the per-glider results, for
+  // large sweeps whose files are kept (the rates and the fit are the same).
+  bool series = true;
+  DynamicsKind dynamics = DynamicsKind::glider;  // key dynamics
+  // The sailplane's polar and wing loading (keys sailplane-cd0, sailplane-k,
+  // wing-loading); its bank control and timing are the preset's, those of
+  // `glider` (sailplane_params()).
+  SailplaneParams sailplane{};
+  // From the preset (no keys of their own).
+  GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
+  MctsParams planner{};   // keys depth, playouts, segment-map, batch, wind-grid
+  FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
+  InitialCondition initial = InitialCondition::paper;
+
+  // paper: the published text (0.5 s decisions, depth 20, 10^4 playouts, the
+  // paper's initial state, g = 10 m/s^2), sigma 1 m/s per component (the
+  // printed "0.5 m/s" is sigma = 0.5). reference: the authors' code (1 s
+  // decisions, depth 12, 1000 playouts, bank uniform over the levels and
+  // steady glide, l_c = 10 m with g = 9.80665 m/s^2), sigma 1.
+  static StudyConfig paper();
+  static StudyConfig reference();
+  // "paper" or "reference"; throws naming "preset".
+  static StudyConfig from_preset(std::string_view name);
+
+  // The sailplane flown: `sailplane` with the preset's bank control and timing.
+  [[nodiscard]] SailplaneParams sailplane_params() const;
+
+  static constexpr double max_duration = 1e6;  // s of flight (2 x 10^6 decisions at 0.5 s)
+  static constexpr int max_fields = 1000000;
+
+  // Configurations of the sweep: per tau_c, one per kind (one per memory for
+  // a kind that uses it).
+  [[nodiscard]] std::size_t configuration_count() const;
+  // Bytes of track rows a task holds while it runs (the flight's rows and
+  // the result's copy of them).
+  [[nodiscard]] double task_track_bytes() const noexcept;
+  // Bytes of every glider's results, read back to build the summary.
+  [[nodiscard]] double result_bytes() const;
+
+  // Partial-information memory M (samples) for t_m seconds.
+  [[nodiscard]] int memory_samples(double t_m) const noexcept;
+  [[nodiscard]] bool has(std::string_view kind) const noexcept;
+  // The wind of one field: n, sigma, the preset's scales, tau, field_seed.
+  [[nodiscard]] WindParams wind(double tau, std::uint64_t field_seed) const;
+
+  // Throws soaring::invalid_argument naming the first bad key.
+  void validate() const;
+};
+
+}  // namespace soaring::study

@@ -1,0 +1,253 @@
+// The study's files (soaring/study/files.hpp).
+
+#include "soaring/study/files.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "soaring/core/errors.hpp"
+#include "soaring/sim/csv.hpp"
+#include "soaring/study/text.hpp"
+
+namespace soaring::study {
+
+std::filesystem::path task_dir(const StudyConfig& c) {
+  return c.out / "tasks";
+}
+std::filesystem::path task_file(const StudyConfig& c, const Task& t) {
+  return task_dir(c) / (t.id() + ".csv");
+}
+std::filesystem::path series_file(const StudyConfig& c, const Task& t) {
+  return task_dir(c) / (t.id() + ".series.csv");
+}
+
+void write_series(const StudyConfig& c, const Task& t,
+                         const std::vector<std::vector<FlightRow>>& tracks) {
+  CsvWriter w(series_file(c, t), std::string(series_header));
+  using detail::study::series_number;
+  for (std::size_t g = 0; g < tracks.size(); ++g)
+    for (const FlightRow& r : tracks[g])
+      w.row(g, series_number(r.t), series_number(r.x), series_number(r.y), series_number(r.z),
+            series_number(r.energy), series_number(r.bank), series_number(r.drag),
+            series_number(r.updraft), series_number(r.gust));
+  w.commit();
+}
+
+void write_glider_results(const StudyConfig& c, const Task& t,
+                                 const std::vector<GliderResult>& gliders) {
+  CsvWriter w(task_file(c, t), std::string(glider_header));
+  using detail::study::csv_number;
+  for (const GliderResult& g : gliders)
+    w.row(g.glider, csv_number(g.climb), csv_number(g.energy_gain), csv_number(g.drag),
+          csv_number(g.updraft), csv_number(g.gust));
+  w.commit();
+}
+
+void write_task(const StudyConfig& c, const TaskResult& r) {
+  if (c.series)
+    write_series(c, r.task, r.tracks);
+  write_glider_results(c, r.task, r.gliders);
+}
+
+std::optional<std::vector<GliderResult>> read_task(const StudyConfig& c,
+                                                                        const Task& t) {
+  std::ifstream f(task_file(c, t));
+  if (!f)
+    return std::nullopt;
+  std::string line;
+  if (!std::getline(f, line) || detail::study::trim(line) != glider_header)
+    return std::nullopt;
+  std::vector<GliderResult> out;
+  while (std::getline(f, line)) {
+    if (detail::study::trim(line).empty())
+      continue;
+    const auto cells = detail::study::split(line, ',');
+    if (cells.size() != 6)
+      return std::nullopt;
+    double v[6];
+    for (int i = 0; i < 6; ++i) {
+      const auto x = detail::study::parse_double(cells[static_cast<std::size_t>(i)]);
+      if (!x || !std::isfinite(*x))
+        return std::nullopt;
+      v[i] = *x;
+    }
+    if (v[0] != static_cast<double>(out.size()))
+      return std::nullopt;
+    out.push_back({static_cast<int>(out.size()), v[1], v[2], v[3], v[4], v[5]});
+  }
+  if (out.size() != static_cast<std::size_t>(c.gliders))
+    return std::nullopt;
+  return out;
+}
+
+bool task_finished(const StudyConfig& c, const Task& t) {
+  std::error_code ec;
+  return (!c.series || std::filesystem::is_regular_file(series_file(c, t), ec)) &&
+         read_task(c, t).has_value();
+}
+
+void append_run_log(const StudyConfig& c, const Task& t, int rank, double seconds) {
+  const std::string line =
+      t.id() + "," + std::to_string(rank) + "," + detail::study::series_number(seconds) + "\n";
+  std::FILE* f = std::fopen((task_dir(c) / "runs.log").string().c_str(), "a");
+  if (!f)
+    throw std::runtime_error("soaring: cannot append to " + (task_dir(c) / "runs.log").string());
+  std::fputs(line.c_str(), f);
+  if (std::fclose(f) != 0)
+    throw std::runtime_error("soaring: error while writing " + (task_dir(c) / "runs.log").string());
+}
+
+std::string to_toml(const StudyConfig& c) {
+  std::ostringstream s;
+  const auto list = [](const std::vector<double>& v, bool quote_inf) {
+    std::vector<std::string> items;
+    for (double x : v)
+      items.push_back(quote_inf && std::isinf(x) ? "\"inf\"" : detail::study::shortest(x));
+    std::string text = "[";  // (appended: GCC 12 warns wrongly on "[" + std::string)
+    text += detail::study::join(items, ", ");
+    text += "]";
+    return text;
+  };
+  std::vector<std::string> kinds;
+  for (const std::string& k : c.kinds)
+    kinds.push_back("\"" + k + "\"");
+  // The dynamics keys only for the sailplane: a glider run's file is the
+  // same as before the key existed, so earlier runs still --resume.
+  // The planner's approximations only when one is on (the same reason).
+  std::string planner_keys;
+  if (c.planner.segment_map)
+    planner_keys += "segment-map = true\n";
+  if (c.planner.batch != 1)
+    planner_keys += "batch = " + std::to_string(c.planner.batch) + "\n";
+  if (c.planner.wind_grid.spacing != 0.0)
+    planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
+  if (!c.series)
+    planner_keys += "series = false\n";
+  std::string sailplane_keys;
+  if (c.dynamics == DynamicsKind::sailplane)
+    sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
+                     detail::study::shortest(c.sailplane.zero_lift_drag) + "\nsailplane-k = " +
+                     detail::study::shortest(c.sailplane.induced_drag_factor) +
+                     "\nwing-loading = " + detail::study::shortest(c.sailplane.wing_loading) +
+                     "\n";
+  s << "# soaring study: the effective configuration of this run (SI units).\n"
+    << "# Rerun or extend it with: study --config config.toml --out <dir>\n"
+    << "preset = \"" << c.preset << "\"\n"
+    << "tau-c = " << list(c.tau_c, true) << "\n"
+    << "memory = " << list(c.memory, false) << "\n"
+    << "kinds = [" << detail::study::join(kinds, ", ") << "]\n"
+    << "fields = " << c.fields << "\n"
+    << "gliders = " << c.gliders << "\n"
+    << "duration = " << detail::study::shortest(c.duration) << "\n"
+    << "t0 = " << detail::study::shortest(c.t0) << "\n"
+    << "t1 = " << detail::study::shortest(c.t1) << "\n"
+    << "n = " << c.n << "\n"
+    << "sigma = " << detail::study::shortest(c.sigma) << "\n"
+    << "playouts = " << c.planner.playouts << "\n"
+    << "depth = " << c.planner.depth << "\n"
+    << "seed = " << c.seed << "\n"
+    << "record-interval = " << detail::study::shortest(c.flight.record_interval) << "\n"
+    << planner_keys << sailplane_keys
+    << "# from the preset: decision interval "
+    << detail::study::shortest(c.glider.decision_interval) << " s, dt "
+    << detail::study::shortest(c.glider.dt) << " s, sample interval "
+    << detail::study::shortest(c.flight.sample_interval) << " s, initial state "
+    << (c.initial == InitialCondition::paper ? "paper" : "reference") << ", v_c "
+    << detail::study::shortest(c.glider.scales.velocity) << " m/s, t_c "
+    << detail::study::shortest(c.glider.scales.time) << " s\n"
+    << "# run settings (they do not change the results): threads = " << c.threads << ", out = \""
+    << c.out.string() << "\"\n";
+  return s.str();
+}
+
+namespace {
+std::vector<std::string> key_lines(const std::string& text) {
+  std::vector<std::string> out;
+  for (const std::string& l : detail::study::split(text, '\n')) {
+    const std::string t = detail::study::trim(l);
+    if (!t.empty() && t[0] != '#')
+      out.push_back(t);
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<Task> prepare_output(const StudyConfig& c, bool resume) {
+  namespace fs = std::filesystem;
+  const std::string out = c.out.string();
+  std::error_code ec;
+  fs::create_directories(task_dir(c), ec);
+  if (ec)
+    detail::throw_invalid("out", out,
+                          "a directory that can be created and written (" + ec.message() + ")");
+  for (const fs::path& dir : {c.out, task_dir(c)}) {
+    const fs::path probe = dir / ".soaring_write_probe";
+    std::ofstream f(probe, std::ios::out | std::ios::trunc);
+    f << "probe\n";
+    f.close();
+    const bool ok = static_cast<bool>(f);
+    fs::remove(probe, ec);
+    if (!ok)
+      detail::throw_invalid("out", out,
+                            "a writable directory (cannot write " + probe.string() + ")");
+  }
+  bool any_finished = false;
+  for (const auto& entry : fs::directory_iterator(task_dir(c), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 4 && name.ends_with(".csv"))
+      any_finished = true;
+  }
+  if (any_finished && !resume)
+    detail::throw_invalid("out", out,
+                          "a directory without finished tasks: it holds results already; use "
+                          "--resume to continue that run, or another --out");
+  const fs::path recorded = c.out / "config.toml";
+  const std::string now = to_toml(c);
+  if (resume && fs::exists(recorded)) {
+    std::ifstream f(recorded);
+    std::stringstream text;
+    text << f.rdbuf();
+    const auto was = key_lines(text.str()), is = key_lines(now);
+    if (was != is) {
+      std::string what = "a different number of keys";
+      for (std::size_t i = 0; i < std::min(was.size(), is.size()); ++i)
+        if (was[i] != is[i]) {
+          what = "recorded '" + was[i] + "', now '" + is[i] + "'";
+          break;
+        }
+      detail::throw_invalid("resume", out,
+                            "an output directory of the same configuration (" + what +
+                                "): use the recorded configuration (--config " + recorded.string() +
+                                ") or another --out");
+    }
+  }
+  write_file_atomically(recorded, now);
+  const fs::path log = task_dir(c) / "runs.log";
+  if (!fs::exists(log))
+    write_file_atomically(log, std::string(runs_header) + "\n");
+  std::vector<Task> pending;
+  for (const Task& t : tasks(c))
+    if (!resume || !task_finished(c, t))
+      pending.push_back(t);
+  return pending;
+}
+
+std::vector<std::vector<GliderResult>> read_all_tasks(const StudyConfig& c) {
+  std::vector<std::vector<GliderResult>> per_task;
+  for (const Task& t : tasks(c)) {
+    auto r = read_task(c, t);
+    if (!r)
+      detail::throw_invalid("out", c.out.string(),
+                            "a directory with every task finished (" + task_file(c, t).string() +
+                                " is missing or incomplete: run with --resume)");
+    per_task.push_back(std::move(*r));
+  }
+  return per_task;
+}
+
+}  // namespace soaring::study
