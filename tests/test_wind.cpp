@@ -201,6 +201,71 @@ TEST_CASE("mode autocorrelation is exp(-t / tau(k)) for any step size") {
   CHECK(std::abs(resid / count) < 4.0 / std::sqrt(static_cast<double>(count)));
 }
 
+TEST_CASE("the lowest shells' autocorrelation over 2000 fields is exp(-t / tau_q) within 4 SE") {
+  // The lowest shells hold few modes per field (|n|^2 = 1: 3 stored modes per
+  // component), so one field cannot test their time scales; 1000 fields of
+  // N = 8 can (tau_q depends on |k| alone, not on N). Per live mode,
+  //   r = Re(c(t) conj c(0)) / P,   E r = rho = exp(-t / tau_q),
+  // and with c(t) = rho c(0) + sqrt(1 - rho^2) xi (the exact OU transition),
+  // Var r = rho^2 Var(|c0|^2 / P) + (1 - rho^2) E|c0|^2 E|xi|^2 / (2 P^2)
+  //       = rho^2 + (1 - rho^2) / 2 = (1 + rho^2) / 2:
+  // the standard error of the mean of `count` terms is sqrt((1 + rho^2) / (2 count)).
+  const double tau_c = 16.0;
+  const int fields = 2000;
+  const int shells[] = {1, 2, 3, 4, 5, 6};
+  struct Sum {
+    double lag5 = 0.0, lag20 = 0.0;
+    std::size_t count = 0;
+  };
+  std::vector<Sum> sums(std::size(shells));
+  auto probe = make_wind(8, 1, tau_c);
+  const auto n2 = probe.squared_index();
+  for (int f = 0; f < fields; ++f) {
+    auto w = make_wind(8, 1000 + static_cast<std::uint64_t>(f), tau_c);
+    std::vector<std::complex<double>> c0;
+    for (int comp = 0; comp < 3; ++comp)
+      for (std::size_t i = 0; i < n2.size(); ++i)
+        c0.emplace_back(w.real_part(comp)[i], w.imag_part(comp)[i]);
+    const auto accumulate = [&](double Sum::*lag) {
+      for (std::size_t s = 0; s < std::size(shells); ++s) {
+        const double p = w.spectrum().variance(shells[s]);
+        for (int comp = 0; comp < 3; ++comp)
+          for (std::size_t i = 0; i < n2.size(); ++i)
+            if (static_cast<int>(n2[i]) == shells[s]) {
+              const std::complex<double> ct(w.real_part(comp)[i], w.imag_part(comp)[i]);
+              sums[s].*lag += (ct * std::conj(c0[comp * n2.size() + i])).real() / p;
+              if (lag == &Sum::lag5) ++sums[s].count;
+            }
+      }
+    };
+    for (int i = 0; i < 10; ++i) w.advance(0.5);  // ten small steps: 5 s
+    accumulate(&Sum::lag5);
+    w.advance(15.0);  // one large step: 20 s
+    accumulate(&Sum::lag20);
+  }
+  for (std::size_t s = 0; s < std::size(shells); ++s) {
+    const int q = shells[s];
+    const double tau = probe.spectrum().time_scale(q);
+    const auto n = static_cast<double>(sums[s].count);
+    CAPTURE(q);
+    CAPTURE(sums[s].count);
+    REQUIRE(sums[s].count >= 3 * 3 * static_cast<std::size_t>(fields));
+    for (const auto& [lag, sum] : {std::pair{5.0, sums[s].lag5}, std::pair{20.0, sums[s].lag20}}) {
+      const double rho = std::exp(-lag / tau);
+      const double se = std::sqrt((1.0 + rho * rho) / (2.0 * n));
+      CAPTURE(lag);
+      CHECK(std::abs(sum / n - rho) < 4.0 * se);
+      // The test can fail: at 20 s, for the three lowest shells, 4 SE is below
+      // the gap to the next shell's expectation (tau_q ~ q^(-1/3)): a time
+      // scale off by one shell would fail.
+      if (lag == 20.0 && q <= 3) {
+        const double next = std::exp(-lag / probe.spectrum().time_scale(q + 1));
+        CHECK(4.0 * se < rho - next);
+      }
+    }
+  }
+}
+
 TEST_CASE("the OU update keeps the stationary variance") {
   // After 50 steps of dt = 2 s (several tau for small scales) the mode power
   // normalised by P_n still averages 1: E(|c|^2 / P) = 1 with SD 1 per mode.
