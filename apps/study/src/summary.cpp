@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "soaring/core/errors.hpp"
+#include "soaring/dynamics/sailplane.hpp"
 #include "soaring/sim/csv.hpp"
 #include "soaring/study/files.hpp"
 #include "soaring/study/kinds.hpp"
@@ -20,6 +21,19 @@ namespace {
 constexpr std::string_view lower_bound_kind = "random";
 constexpr std::string_view upper_bound_kind = "full";
 }  // namespace
+
+double glide_climb(const StudyConfig& c) {
+  if (c.dynamics == DynamicsKind::sailplane) {
+    const Sailplane sailplane(c.sailplane_params());
+    return sailplane.steady_glide_velocity(sailplane.start_lift_coefficient(), 0.0).z *
+           sailplane.scales().velocity;
+  }
+  // c_L V^2 and c_D V^2 balance gravity (1): V^2 = 1 / |(c_L, c_D)|, and the
+  // glide angle has sin(gamma) = c_D / |(c_L, c_D)|.
+  const double cl = c.glider.lift_coefficient, cd = c.glider.drag_coefficient;
+  const double h = std::hypot(cl, cd);
+  return -std::sqrt(1.0 / h) * (cd / h) * c.glider.scales.velocity;
+}
 
 double efficiency(double c, double c_min, double c_max) noexcept {
   if (std::isnan(c) || std::isnan(c_min) || std::isnan(c_max) || c_max == c_min)
@@ -74,10 +88,17 @@ std::vector<ConfigurationSummary> summarize(
         return s.climb;
     return std::numeric_limits<double>::quiet_NaN();
   };
+  const double glide = glide_climb(c);
   for (ConfigurationSummary& s : out) {
     const double lo = climb_of(s.configuration.tau_c, lower_bound_kind);
     const double hi = climb_of(s.configuration.tau_c, upper_bound_kind);
     s.efficiency = efficiency(s.climb, lo, hi);
+    s.efficiency_glide = efficiency(s.climb, glide, hi);
+    s.efficiency_glide_se = s.configuration.kind != upper_bound_kind
+                                ? efficiency_se(s.climb_se, glide, hi)
+                                : std::numeric_limits<double>::quiet_NaN();
+    if (!std::isnan(s.efficiency_glide) && s.configuration.kind == upper_bound_kind)
+      s.efficiency_glide = 1.0;
     const bool bound = s.configuration.kind == lower_bound_kind ||
                        s.configuration.kind == upper_bound_kind;
     s.efficiency_se = !bound
@@ -102,7 +123,8 @@ void write_summary(const StudyConfig& c, const std::vector<ConfigurationSummary>
       w.row(csv_number(k.tau_c), k.kind, csv_number(k.t_m), k.memory, s.gliders,
             csv_number(s.climb), csv_number(s.climb_se), csv_number(s.efficiency),
             csv_number(s.efficiency_se), csv_number(s.energy_gain), csv_number(s.drag),
-            csv_number(s.updraft), csv_number(s.gust));
+            csv_number(s.updraft), csv_number(s.gust), csv_number(s.efficiency_glide),
+            csv_number(s.efficiency_glide_se));
     }
     w.commit();
   }
@@ -193,28 +215,39 @@ std::string markdown_tables(const StudyConfig& c,
     }
     s << "\n";
   }
+  // An efficiency table: `glide` false: eta (bounds random and full), true:
+  // eta_glide (c_min the steady straight glide).
+  const auto efficiency_table = [&](bool glide) {
+    header(s);
+    for (double tau : rows) {
+      s << "| " << row_label(tau) << " |";
+      for (const Column& col : cols) {
+        const ConfigurationSummary* x = find(tau, col);
+        const double eta = x ? (glide ? x->efficiency_glide : x->efficiency) : 0.0;
+        const double se = x ? (glide ? x->efficiency_glide_se : x->efficiency_se) : 0.0;
+        std::string cell = "n/a";
+        if (x && !std::isnan(eta)) {
+          if (col.kind == lower_bound_kind && !glide)
+            cell = "0";
+          else if (col.kind == upper_bound_kind)
+            cell = "100";
+          else if (std::isnan(se))
+            cell = fmt("%.1f", 100.0 * eta);
+          else
+            cell = fmt("%.1f ± %.1f", 100.0 * eta, 100.0 * se);
+        }
+        s << ' ' << cell << " |";
+      }
+      s << "\n";
+    }
+  };
   s << "\nEfficiency eta = (c - c_random) / (c_full - c_random) [%] at the same tau_c "
        "(± from the standard error of c alone).\n\n";
-  header(s);
-  for (double tau : rows) {
-    s << "| " << row_label(tau) << " |";
-    for (const Column& col : cols) {
-      const ConfigurationSummary* x = find(tau, col);
-      std::string cell = "n/a";
-      if (x && !std::isnan(x->efficiency)) {
-        if (col.kind == lower_bound_kind)
-          cell = "0";
-        else if (col.kind == upper_bound_kind)
-          cell = "100";
-        else if (std::isnan(x->efficiency_se))
-          cell = fmt("%.1f", 100.0 * x->efficiency);
-        else
-          cell = fmt("%.1f ± %.1f", 100.0 * x->efficiency, 100.0 * x->efficiency_se);
-      }
-      s << ' ' << cell << " |";
-    }
-    s << "\n";
-  }
+  efficiency_table(false);
+  s << "\nEfficiency with c_min fixed at the steady straight glide, eta_glide = (c - c_glide) / "
+       "(c_full - c_glide) [%], c_glide = "
+    << fmt("%.4f", glide_climb(c)) << " m/s (± from the standard error of c alone).\n\n";
+  efficiency_table(true);
   return s.str();
 }
 

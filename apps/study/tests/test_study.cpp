@@ -495,6 +495,24 @@ TEST_CASE(
   const std::string e1 = cell;
   CHECK(has("| 16 s | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
   CHECK(has("| frozen | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
+  // The second efficiency: c_min the steady straight glide, -0.6645 m/s
+  // for the paper's glider (docs/model.md#check-values).
+  const double glide = glide_climb(c);
+  CHECK(glide == doctest::Approx(-0.6645).epsilon(1e-4 / 0.6645));
+  for (const ConfigurationSummary& s : summary) {
+    CAPTURE(s.configuration.id());
+    const double full = base({s.configuration.tau_c, "full", 0.0, 0});
+    CHECK(s.efficiency_glide == doctest::Approx((s.climb - glide) / (full - glide)));
+    if (s.configuration.kind == "full")
+      CHECK(std::isnan(s.efficiency_glide_se));
+    else
+      CHECK(s.efficiency_glide_se == doctest::Approx(s.climb_se / (full - glide)));
+  }
+  // Its table: the random column is not 0 by definition here.
+  std::snprintf(cell, sizeof cell, "%.1f ± %.1f", 100.0 * (-0.8 - glide) / (0.4 - glide),
+                100.0 * se / (0.4 - glide));
+  CHECK(tables.find("| 16 s | " + std::string(cell) + " |") != std::string::npos);
+  CHECK(tables.find("c_glide = -0.6645 m/s") != std::string::npos);
   // Frozen is the last row even if listed first.
   StudyConfig f = c;
   f.tau_c = {WindParams::frozen, 16.0};

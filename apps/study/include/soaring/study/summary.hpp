@@ -20,6 +20,10 @@ namespace soaring::study {
 // the full-information glider's climb rate at the same tau_c. NaN if either
 // is missing (NaN) or they are equal.
 [[nodiscard]] double efficiency(double c, double c_min, double c_max) noexcept;
+// The climb rate of the study's aircraft in a steady straight glide in still
+// air (m/s, negative): -0.6645 m/s for the paper's glider (c_L = 1,
+// c_D = 1/15, v_c = 10 m/s); for the sailplane, at its start c_L.
+[[nodiscard]] double glide_climb(const StudyConfig& c);
 // Its standard error from c's alone (c_min and c_max taken as exact).
 [[nodiscard]] double efficiency_se(double c_se, double c_min, double c_max) noexcept;
 
@@ -31,6 +35,11 @@ struct ConfigurationSummary {
   double efficiency = 0.0;  // fraction; NaN if random or full is missing
   // From climb_se only; NaN for random and full (0 and 1 by definition).
   double efficiency_se = 0.0;
+  // The second definition, with c_min the steady straight glide
+  // (glide_climb): (c - c_glide) / (c_full - c_glide); its SE from climb_se
+  // (NaN for full, 1 by definition).
+  double efficiency_glide = 0.0;
+  double efficiency_glide_se = 0.0;
   double energy_gain = 0.0;                      // mean energy-height gain rate, m/s
   double drag = 0.0, updraft = 0.0, gust = 0.0;  // mean component rates, m/s
 };
@@ -44,7 +53,7 @@ struct ConfigurationSummary {
 
 inline constexpr std::string_view summary_header =
     "tau_c_s,kind,t_m_s,memory,gliders,climb_mps,climb_se_mps,efficiency,efficiency_se,"
-    "energy_gain_mps,drag_mps,updraft_mps,gust_mps";
+    "energy_gain_mps,drag_mps,updraft_mps,gust_mps,efficiency_glide,efficiency_glide_se";
 inline constexpr std::string_view all_gliders_header =
     "tau_c_s,kind,t_m_s,memory,field,glider,climb_mps,energy_gain_mps,drag_mps,updraft_mps,"
     "gust_mps";
@@ -55,7 +64,8 @@ inline constexpr std::string_view all_gliders_header =
 void write_summary(const StudyConfig& c, const std::vector<ConfigurationSummary>& summary,
                    const std::vector<std::vector<GliderResult>>& per_task);
 
-// The study's two tables as Markdown: rows tau_c in config order with frozen
+// The study's tables as Markdown (climb rate, efficiency, and the
+// efficiency with c_min the steady straight glide): rows tau_c in config order with frozen
 // last; columns: random first, then every other kind in config order (a kind
 // with memory once per t_m), full information last. Climb rates "c ± SE" in
 // m/s with 3 decimals; efficiencies in % (random 0 and full 100 by
