@@ -90,6 +90,15 @@ add_test(NAME study.resume_sailplane
     -DEXPECT_CONFIG=dynamics=sailplane -P "${_study_script}")
 set_tests_properties(study.resume_sailplane PROPERTIES LABELS study TIMEOUT 300)
 
+# (a1) The planner's options (the move taken, subtree reuse): recorded in
+# config.toml, and a stopped sweep resumes identically.
+string(REPLACE ";" "|" _study_planner_arg "${_study_tiny};--choice;most-visited;--reuse-subtree;true")
+add_test(NAME study.resume_planner_options
+  COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_planner_arg}" "-DWORK_DIR=${_study_work}/resume_planner"
+    -DEXPECT_CONFIG=choice=most-visited -P "${_study_script}")
+set_tests_properties(study.resume_planner_options PROPERTIES LABELS study TIMEOUT 300)
+
 # (a2) A kind registered by a program of its own (custom_kind.cpp): the same
 # sweep with the kind partial-se beside the built-in kinds runs, stops and
 # resumes identically (its tasks, tau16_partial-se_tm2_f0 ..., run once each).
@@ -125,6 +134,8 @@ if(TARGET study_mpi AND MPIEXEC_EXECUTABLE)
 endif()
 
 # (c) Bad configurations: exit code 2, a message naming the key, no task run.
+# No unbalanced '[' in an entry ("<LB>" stands for it): CMake would merge the
+# entries up to the next ']' into one.
 #   name            expected key   arguments ('|'-separated; CONFIG: the config file's lines)
 set(_study_bad_cases
   "unknown_config_key|bogus-key|CONFIG=fields = 2|CONFIG=bogus-key = 3"
@@ -143,11 +154,13 @@ set(_study_bad_cases
   "sailplane_k_negative|sailplane-k|--dynamics|sailplane|--sailplane-k|-0.01"
   "wing_loading_zero|wing-loading|--dynamics|sailplane|--wing-loading|0"
   "config_key_twice|fields|CONFIG=fields = 2|CONFIG=gliders = 2|CONFIG=fields = 3"
-  "config_unclosed_list|tau-c|CONFIG=tau-c = [16, 32"
+  "config_unclosed_list|tau-c|CONFIG=tau-c = <LB>16, 32"
   "config_malformed_line|just words|CONFIG=just words"
   "fields_exponent|fields|--fields|1e3"
   "playouts_beyond_int|playouts|--playouts|99999999999"
-  "duration_huge|duration|--duration|1e12")
+  "duration_huge|duration|--duration|1e12"
+  "choice_unknown|choice|--choice|greedy"
+  "reuse_subtree_word|reuse-subtree|--reuse-subtree|sometimes")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)

@@ -23,7 +23,8 @@
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=bad     also BAD_ARGS, KEY
 #       a bad configuration exits with code 2, a one-line message naming KEY,
-#       and no task run. BAD_ARGS items "CONFIG=<line>" go to a --config file;
+#       and no task run. BAD_ARGS items "CONFIG=<line>" go to a --config file
+#       ("<LB>" in a line: an unbalanced '[');
 #       ARGS flags that BAD_ARGS (or the file) set are dropped from ARGS.
 # Lists arrive '|'-separated.
 
@@ -238,7 +239,10 @@ elseif(MODE STREQUAL "bad")
   set(_set_flags "")
   foreach(_a IN LISTS BAD_ARGS)
     if(_a MATCHES "^CONFIG=(.*)$")
-      string(APPEND _config "${CMAKE_MATCH_1}\n")
+      # "<LB>" stands for an unbalanced '[' (CMake lists group what follows
+      # a '[' up to its ']' into one element).
+      string(REPLACE "<LB>" "[" _line "${CMAKE_MATCH_1}")
+      string(APPEND _config "${_line}\n")
       if(CMAKE_MATCH_1 MATCHES "^ *([A-Za-z0-9_-]+) *=")
         list(APPEND _set_flags "--${CMAKE_MATCH_1}")
       endif()

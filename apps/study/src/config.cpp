@@ -51,6 +51,20 @@ DynamicsKind parse_dynamics(std::string_view s) {
   detail::throw_invalid("dynamics", t.empty() ? std::string("\"\"") : t, "glider or sailplane");
 }
 
+MctsChoice parse_choice(std::string_view s) {
+  const std::string t = detail::study::trim(s);
+  if (t == "best-mean")
+    return MctsChoice::best_mean;
+  if (t == "most-visited")
+    return MctsChoice::most_visited;
+  detail::throw_invalid("choice", t.empty() ? std::string("\"\"") : t,
+                        "best-mean or most-visited");
+}
+
+std::string_view choice_name(MctsChoice c) noexcept {
+  return c == MctsChoice::most_visited ? "most-visited" : "best-mean";
+}
+
 std::vector<double> parse_number_list(std::span<const std::string> items, std::string_view key,
                                       bool allow_frozen) {
   std::vector<std::string> parts;

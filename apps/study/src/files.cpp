@@ -126,6 +126,10 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "batch = " + std::to_string(c.planner.batch) + "\n";
   if (c.planner.wind_grid.spacing != 0.0)
     planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
+  if (c.planner.choice != MctsChoice::best_mean)
+    planner_keys += "choice = \"" + std::string(choice_name(c.planner.choice)) + "\"\n";
+  if (c.planner.reuse_subtree)
+    planner_keys += "reuse-subtree = true\n";
   if (!c.series)
     planner_keys += "series = false\n";
   std::string sailplane_keys;

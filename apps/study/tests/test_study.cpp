@@ -714,6 +714,22 @@ TEST_CASE("the planner's approximations are written to config.toml only when on"
   CHECK(fast.find("segment-map = true\n") != std::string::npos);
   CHECK(fast.find("batch = 8\n") != std::string::npos);
   CHECK(fast.find("wind-grid = 10\n") != std::string::npos);
+  // The move taken and subtree reuse, likewise.
+  CHECK(plain.find("choice") == std::string::npos);
+  CHECK(plain.find("reuse-subtree") == std::string::npos);
+  c.planner.choice = parse_choice("most-visited");
+  c.planner.reuse_subtree = true;
+  CHECK(rejected_key(c) == "");
+  const std::string options = to_toml(c);
+  CHECK(options.find("choice = \"most-visited\"\n") != std::string::npos);
+  CHECK(options.find("reuse-subtree = true\n") != std::string::npos);
+  CHECK(parse_choice(" best-mean ") == MctsChoice::best_mean);
+  try {
+    (void)parse_choice("greedy");
+    FAIL("parse_choice accepted 'greedy'");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "choice");
+  }
 }
 
 TEST_CASE("study run_task flies the configured dynamics") {

@@ -297,6 +297,14 @@ inline int cli(int argc, char** argv) {
   auto* o_grid = app.add_option("--wind-grid", wind_grid,
                                 "spacing [m] of the planner's local wind grid, 0: off (default; "
                                 "docs/planning.md#wind-grid)");
+  std::string choice;
+  bool reuse_subtree = false;
+  auto* o_choice = app.add_option("--choice", choice,
+                                  "the move taken: best-mean (default; the root child with the "
+                                  "highest mean value) or most-visited");
+  auto* o_reuse = app.add_option("--reuse-subtree", reuse_subtree,
+                                 "true: the chosen child's subtree seeds the next decision's "
+                                 "tree (default false: a new tree per decision)");
   bool series = true;
   auto* o_series = app.add_option("--series", series,
                                   "true (default): write each task's time series "
@@ -429,6 +437,10 @@ inline int cli(int argc, char** argv) {
     if (o_seed->count())
       config.seed = static_cast<std::uint64_t>(
           parse_integer("seed", seed, 0, std::numeric_limits<long long>::max()));
+    if (o_choice->count())
+      config.planner.choice = parse_choice(choice);
+    if (o_reuse->count())
+      config.planner.reuse_subtree = reuse_subtree;
     if (o_series->count())
       config.series = series;
     if (o_record->count())

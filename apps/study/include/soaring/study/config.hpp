@@ -27,6 +27,10 @@ enum class DynamicsKind { glider, sailplane };
 // Parses "glider" or "sailplane"; throws naming "dynamics".
 [[nodiscard]] DynamicsKind parse_dynamics(std::string_view s);
 
+// Parses "best-mean" or "most-visited" (key choice).
+[[nodiscard]] MctsChoice parse_choice(std::string_view s);
+[[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
+
 // Parses list items of `key`: numbers, and for tau-c also "inf" / "frozen"
 // (a frozen field). An empty list, or an empty item ("--memory ''",
 // "2,,5"), is rejected naming the key.
@@ -66,7 +70,8 @@ struct StudyConfig {
   SailplaneParams sailplane{};
   // From the preset (no keys of their own).
   GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
-  MctsParams planner{};   // keys depth, playouts, segment-map, batch, wind-grid
+  MctsParams planner{};   // keys depth, playouts, choice, reuse-subtree, segment-map, batch,
+                          // wind-grid
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
 
