@@ -1,0 +1,493 @@
+#pragma once
+// Mcts: Monte Carlo tree search over the dynamics' moves (docs/planning.md).
+//
+// The tree's edges are the moves the dynamics allows from a node's state
+// (Dynamics::moves; for the Glider the bank moves -1, 0, +1 steps, for the
+// Sailplane up to nine bank and c_L moves, at the limits only the ones that
+// stay inside), each node one planned segment of one decision interval. A
+// playout descends from the root by UCT,
+//   U(A, a) = V(A + a) + 2 C sqrt(2 ln(sum_b N(A, b)) / N(A, a)),
+// creates one new node (children are tried in the order of Dynamics::moves,
+// -1, 0, +1 for the Glider, before UCT chooses among them), completes the path to depth d with uniformly random
+// allowed moves, and is scored by the predicted energy gain
+// eps(end) - eps(start) (Dynamics::energy). The score is backed up as a
+// running mean into every node on the path. The move taken is the root child
+// with the highest mean (MctsChoice::best_mean, the default) or the most visits.
+//
+// Planning integration (MctsParams::segment_steps, wind_sampling): by default
+// a segment is one RK4 step of the whole decision interval, with the
+// predicted wind held at its value at the segment's midpoint time and the
+// straight-line midpoint position x + u dt / 2 (docs/planning.md measures
+// this against fine per-stage integration). The planner reaches the
+// predictor through its plan for the d midpoint times of a decision
+// (predict/planning.hpp), built once per decision; the fine path calls
+// predict(t, x) at every stage. Every segment is integrated by the one RK4
+// (dynamics/rk4.hpp) with the dynamics' rates.
+//
+// Storage: nodes live in one vector reused across decisions (no allocation
+// per playout once it has grown to the tree size); each node caches its end
+// state and end energy, so a playout integrates only the segments below the
+// tree. Random moves are keyed by (seed, glider, decision, playout): the
+// same decision on any thread count, and independent of which thread runs
+// which glider.
+//
+// Subtree reuse (MctsParams::reuse_subtree): after a decision, the chosen
+// child's subtree becomes the next tree. Its visit counts and values are
+// kept as prior statistics; its cached states are recomputed when first
+// traversed (the glider's true state and the predictor have changed).
+// Reuse needs one Mcts per glider; without it, one per thread suffices.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "soaring/core/errors.hpp"
+#include "soaring/core/random.hpp"
+#include "soaring/core/vec.hpp"
+#include "soaring/dynamics/concepts.hpp"
+#include "soaring/dynamics/glider.hpp"
+#include "soaring/dynamics/rk4.hpp"
+#include "soaring/plan/mcts/params.hpp"
+#include "soaring/plan/segment_map.hpp"
+#include "soaring/plan/wind_grid.hpp"
+#include "soaring/predict/concepts.hpp"
+#include "soaring/predict/planning.hpp"
+
+namespace soaring {
+
+namespace detail {
+// The planner's segment map, for the models that allow one.
+template <class D, bool = AirRelativeDynamics<D>>
+struct segment_map_slot {
+  using type = std::nullptr_t;
+};
+template <class D>
+struct segment_map_slot<D, true> {
+  using type = std::optional<SegmentMap<D>>;
+};
+}  // namespace detail
+
+template <class P, class D = Glider>
+class Mcts {
+  static_assert(Predictor<P>,
+                "Mcts<P, D>: P must model soaring::Predictor (observe, predict, variance)");
+  static_assert(Dynamics<D>,
+                "Mcts<P, D>: D must model soaring::Dynamics (dynamics/concepts.hpp)");
+
+ public:
+  using State = typename D::State;
+  using Node = MctsNode<State>;
+
+  Mcts(const D& dynamics, const MctsParams& params, std::uint64_t seed, std::uint64_t glider)
+      : dynamics_(dynamics),
+        params_((params.validate(), params)),
+        rng_(seed, RngDomain::planner),
+        glider_(glider) {
+    interval_ = dynamics_.scales().time_to_nd(dynamics_.decision_interval());
+    const auto table = static_cast<std::size_t>(params_.playouts) + 2;
+    log_table_.resize(table);
+    inv_sqrt_table_.resize(table);
+    log_table_[0] = 0.0;
+    inv_sqrt_table_[0] = 0.0;  // never used: unvisited children are tried first
+    for (std::size_t n = 1; n < table; ++n) {
+      log_table_[n] = std::sqrt(2.0 * std::log(static_cast<double>(n)));
+      inv_sqrt_table_[n] = 1.0 / std::sqrt(static_cast<double>(n));
+    }
+    if constexpr (AirRelativeDynamics<D>)
+      if (params_.segment_map) map_.emplace(dynamics_, interval_, params_.map);
+    grid_spacing_ = dynamics_.scales().length_to_nd(params_.wind_grid.spacing);
+    detail::require(!params_.segment_map || AirRelativeDynamics<D>, "MctsParams.segment_map",
+                    params_.segment_map, "false for dynamics that are not AirRelativeDynamics");
+  }
+
+  [[nodiscard]] const MctsParams& params() const noexcept { return params_; }
+  [[nodiscard]] const D& dynamics() const noexcept { return dynamics_; }
+
+  // Plans from state s at time t (non-dimensional) with the predictor's wind
+  // and returns the move. `decision` numbers the decisions of this glider (it
+  // keys the random moves).
+  MctsDecision decide(const State& s, const P& predictor, double t, std::uint64_t decision) {
+    dynamics_.validate(s);
+    detail::require(std::isfinite(t), "Mcts::decide t", t, "a finite time");
+    ++stamp_;
+    prepare(predictor, t, s);
+    start_energy_ = dynamics_.energy(s, predictor.predict(t, s.position));
+    if (params_.reuse_subtree && chosen_ >= 0) reroot();
+    if (!params_.reuse_subtree || nodes_.empty() ||
+        dynamics_.control_index(nodes_[0].state) != dynamics_.control_index(s)) {
+      nodes_.clear();
+      nodes_.emplace_back();
+      hot_.assign(1, Hot{});
+      meta_.assign(1, Meta{});
+    }
+    Node& root = nodes_[0];
+    root.state = s;
+    root.end_energy = start_energy_;
+    root.stamp = stamp_;
+    root.parent = -1;
+    root.depth = 0;
+
+    if (params_.batch == 1) {
+      for (int p = 0; p < params_.playouts; ++p) playout(decision, static_cast<std::uint64_t>(p));
+    } else {
+      for (int p = 0; p < params_.playouts; p += params_.batch)
+        playout_batch(decision, p, std::min(params_.batch, params_.playouts - p));
+    }
+    // The search ran on hot_ and meta_; the nodes carry the statistics too.
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      nodes_[i].value = hot_[i].value;
+      nodes_[i].visits = hot_[i].visits;
+      nodes_[i].first_child = hot_[i].first_child;
+      nodes_[i].child_count = meta_[i].child_count;
+    }
+
+    MctsDecision out;
+    const Node& r = nodes_[0];
+    int best = -1;
+    for (int c = 0; c < r.child_count; ++c) {
+      const Node& n = nodes_[r.first_child + c];
+      out.moves[c] = n.move;
+      out.visits[c] = n.visits;
+      out.values[c] = n.value;
+      if (n.visits == 0) continue;
+      if (best < 0) {
+        best = c;
+        continue;
+      }
+      const Node& b = nodes_[r.first_child + best];
+      const bool better = params_.choice == MctsChoice::best_mean
+                              ? n.value > b.value
+                              : (n.visits > b.visits || (n.visits == b.visits && n.value > b.value));
+      if (better) best = c;
+    }
+    out.children = r.child_count;
+    out.nodes = static_cast<int>(nodes_.size());
+    if (best < 0) best = 0;  // unreachable with playouts >= 1
+    out.move = out.moves[best];
+    out.expected_gain = out.values[best];
+    chosen_ = r.first_child + best;
+    return out;
+  }
+
+  // The predicted energy gain eps(end) - eps(start) (v_c^2) of flying the
+  // given moves from s at time t, with this planner's integration: the score
+  // a playout along that path gets. moves.size() <= depth; each move must
+  // be allowed where it is made.
+  [[nodiscard]] double evaluate(const State& s, const P& predictor, double t,
+                                std::span<const int> moves) {
+    dynamics_.validate(s);
+    detail::require(moves.size() <= static_cast<std::size_t>(params_.depth),
+                    "Mcts::evaluate moves.size()", static_cast<double>(moves.size()),
+                    "<= MctsParams.depth");
+    prepare(predictor, t, s);
+    const double start = dynamics_.energy(s, predictor.predict(t, s.position));
+    State x = s;
+    double end = start;
+    for (std::size_t k = 0; k < moves.size(); ++k) {
+      detail::require(dynamics_.allowed(x, moves[k]), "Mcts::evaluate move", moves[k],
+                      "a move the dynamics allows from the state reached");
+      dynamics_.apply(x, moves[k]);
+      end = fly_segment(static_cast<int>(k), x);
+    }
+    return end - start;
+  }
+
+  // The tree of the last decision (node 0 the root), e.g. to draw the paths
+  // considered. Positions are non-dimensional.
+  [[nodiscard]] std::span<const Node> nodes() const noexcept { return nodes_; }
+  // Predicted energy of the start state (v_c^2), as used in the scores.
+  [[nodiscard]] double start_energy() const noexcept { return start_energy_; }
+
+ private:
+  // The plan for this decision's segment midpoint times (predict/planning.hpp).
+  void prepare(const P& predictor, double t, const State& s) {
+    t0_ = t;
+    predictor_ = &predictor;
+    if (params_.wind_sampling != WindSampling::segment_midpoint) return;
+    const auto d = static_cast<std::size_t>(params_.depth);
+    times_.resize(d);
+    for (std::size_t k = 0; k < d; ++k) times_[k] = t + (static_cast<double>(k) + 0.5) * interval_;
+    plan_into(predictor, times_, plan_);
+    if (grid_spacing_ > 0.0)
+      grid_.reset(plan_, d, s.position, norm(s.velocity), interval_, grid_spacing_,
+                  params_.wind_grid.reach_factor);
+  }
+
+  [[nodiscard]] Vec3 segment_wind(int k, const Vec3& x) {
+    const auto kk = static_cast<std::size_t>(k);
+    return grid_spacing_ > 0.0 ? grid_.predict(kk, x) : plan_[kk].predict(x);
+  }
+
+  // Integrates segment k (from time t0 + k interval) with the controls of
+  // `s`, which holds the start state and receives the end state; returns the
+  // end energy.
+  double fly_segment(int k, State& s) {
+    const int steps = params_.segment_steps;
+    const double h = interval_ / steps;
+    if (params_.wind_sampling == WindSampling::segment_midpoint) {
+      const Vec3 w = segment_wind(k, s.position + s.velocity * (0.5 * interval_));
+      if constexpr (AirRelativeDynamics<D>)
+        if (map_ && map_->fly(s, w)) return dynamics_.energy(s, w);
+      const auto held = [&w](const Vec3&, double) { return w; };
+      for (int i = 0; i < steps; ++i) s = rk4_step(dynamics_, s, 0.0, h, held);
+      return dynamics_.energy(s, w);
+    }
+    double t = t0_ + k * interval_;
+    const auto wind = [this](const Vec3& x, double tt) { return predictor_->predict(tt, x); };
+    for (int i = 0; i < steps; ++i, t += h) s = rk4_step(dynamics_, s, t, h, wind);
+    return dynamics_.energy(s, predictor_->predict(t0_ + (k + 1) * interval_, s.position));
+  }
+
+  // (Re)computes a node's cached end state from its parent's.
+  void refresh(int index) {
+    Node& n = nodes_[index];
+    const Node& parent = nodes_[n.parent];
+    State x = parent.state;
+    dynamics_.apply(x, n.move);
+    n.end_energy = fly_segment(parent.depth, x);
+    n.state = x;
+    n.stamp = stamp_;
+  }
+
+  void expand(int index) {
+    const Moves moves = dynamics_.moves(nodes_[index].state);
+    const int first = static_cast<int>(nodes_.size());
+    const auto depth = static_cast<std::uint8_t>(nodes_[index].depth + 1);
+    for (int c = 0; c < moves.count; ++c) {
+      Node child;
+      child.parent = index;
+      child.move = static_cast<std::int8_t>(moves.move[static_cast<std::size_t>(c)]);
+      child.depth = depth;
+      nodes_.push_back(child);
+      hot_.push_back(Hot{});
+      meta_.push_back(Meta{0, depth});
+    }
+    nodes_[index].first_child = first;
+    nodes_[index].child_count = static_cast<std::int8_t>(moves.count);
+    hot_[static_cast<std::size_t>(index)].first_child = first;
+    meta_[static_cast<std::size_t>(index)].child_count = static_cast<std::int8_t>(moves.count);
+  }
+
+  // Makes the previously chosen child's subtree the tree (reuse_subtree).
+  void reroot() {
+    // Breadth-first copy of the chosen subtree into a fresh arena.
+    scratch_.clear();
+    scratch_.push_back(nodes_[chosen_]);
+    scratch_[0].parent = -1;
+    for (std::size_t i = 0; i < scratch_.size(); ++i) {
+      const int old_first = scratch_[i].first_child;
+      if (old_first < 0) continue;
+      const int count = scratch_[i].child_count;
+      scratch_[i].first_child = static_cast<int>(scratch_.size());
+      for (int c = 0; c < count; ++c) {
+        Node n = nodes_[old_first + c];
+        n.parent = static_cast<int>(i);
+        n.depth = static_cast<std::uint8_t>(scratch_[i].depth + 1);
+        scratch_.push_back(n);
+      }
+    }
+    // Depths relative to the new root.
+    const int base = scratch_[0].depth;
+    for (auto& n : scratch_) n.depth = static_cast<std::uint8_t>(n.depth - base);
+    scratch_[0].depth = 0;
+    std::swap(nodes_, scratch_);
+    chosen_ = -1;
+    hot_.resize(nodes_.size());
+    meta_.resize(nodes_.size());
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      hot_[i] = Hot{nodes_[i].value, nodes_[i].visits, nodes_[i].first_child};
+      meta_[i] = Meta{nodes_[i].child_count, nodes_[i].depth};
+    }
+  }
+
+  // UCT child of node `index` (all children visited at least once).
+  [[nodiscard]] int select(int index) const noexcept {
+    const Hot* ch = hot_.data() + hot_[static_cast<std::size_t>(index)].first_child;
+    const int count = meta_[static_cast<std::size_t>(index)].child_count;
+    int total = 0;
+    for (int c = 0; c < count; ++c) total += ch[c].visits;
+    const double bonus = 2.0 * params_.exploration * sqrt_2log(total);
+    int best = 0;
+    double best_u = -std::numeric_limits<double>::infinity();
+    for (int c = 0; c < count; ++c) {
+      const double u = ch[c].value + bonus * inv_sqrt(ch[c].visits);
+      if (u > best_u) {
+        best_u = u;
+        best = c;
+      }
+    }
+    return hot_[static_cast<std::size_t>(index)].first_child + best;
+  }
+
+  // sqrt(2 ln n) and 1 / sqrt(n), tabulated for n <= playouts (the counts
+  // of one decision; reused subtrees may exceed it and compute directly).
+  [[nodiscard]] double sqrt_2log(int n) const noexcept {
+    return static_cast<std::size_t>(n) < log_table_.size()
+               ? log_table_[static_cast<std::size_t>(n)]
+               : std::sqrt(2.0 * std::log(static_cast<double>(n)));
+  }
+  [[nodiscard]] double inv_sqrt(int n) const noexcept {
+    return static_cast<std::size_t>(n) < inv_sqrt_table_.size()
+               ? inv_sqrt_table_[static_cast<std::size_t>(n)]
+               : 1.0 / std::sqrt(static_cast<double>(n));
+  }
+
+  // Selection and expansion from the root: appends the path's nodes to
+  // path_ and returns the leaf (a new node, or a node at depth d). With
+  // `virtual_visits` every node on the path counts one visit at once.
+  int descend(bool virtual_visits) {
+    int index = 0;
+    path_.push_back(0);
+    if (virtual_visits) ++hot_[0].visits;
+    const int d = params_.depth;
+    const bool reuse = params_.reuse_subtree;
+    while (meta_[static_cast<std::size_t>(index)].depth < d) {
+      if (hot_[static_cast<std::size_t>(index)].first_child < 0) expand(index);
+      const int first = hot_[static_cast<std::size_t>(index)].first_child;
+      const int count = meta_[static_cast<std::size_t>(index)].child_count;
+      int next = -1;
+      for (int c = 0; c < count; ++c)
+        if (hot_[static_cast<std::size_t>(first + c)].visits == 0) {
+          next = first + c;
+          break;
+        }
+      const bool created = next >= 0;
+      if (!created) next = select(index);
+      // A node's cached state is from this decision unless it came with a
+      // reused subtree.
+      if (created || (reuse && nodes_[next].stamp != stamp_)) refresh(next);
+      if (created && virtual_visits)  // a neutral value until its first score
+        hot_[static_cast<std::size_t>(next)].value = hot_[static_cast<std::size_t>(index)].value;
+      index = next;
+      path_.push_back(index);
+      if (virtual_visits) ++hot_[static_cast<std::size_t>(index)].visits;
+      if (created) break;
+    }
+    return index;
+  }
+
+  // The score of playout p's path as the running mean of every node on
+  // path[0, len).
+  void backup(const int* path, std::size_t len, double score) {
+    for (std::size_t i = 0; i < len; ++i) {
+      Hot& n = hot_[static_cast<std::size_t>(path[i])];
+      ++n.visits;
+      n.value = n.visits == 1 ? score : n.value + (score - n.value) / n.visits;
+    }
+  }
+
+  // Random completion of one playout to depth d: the state, the segment
+  // index and the random words of one path below the tree.
+  struct Lane {
+    State x;
+    double end_energy = 0.0;
+    std::uint64_t p = 0, call = 0;
+    int k = 0, j = 0;
+    std::array<std::uint64_t, 4> words{};
+  };
+
+  // One random move and one segment of a lane. One 32-bit uniform per move,
+  // eight per Philox call; the pick floor(u32 * count / 2^32) is uniform to
+  // 2^-32.
+  void lane_step(Lane& l, std::uint64_t decision) {
+    const int j = l.j;
+    if ((j & 7) == 0) l.words = rng_.bits(glider_, decision, l.p, l.call++);
+    const std::uint64_t u32 = (l.words[(j & 7) >> 1] >> (32 * (j & 1))) & 0xffffffffULL;
+    const Moves m = dynamics_.moves(l.x);
+    const int pick = static_cast<int>((u32 * static_cast<std::uint64_t>(m.count)) >> 32);
+    dynamics_.apply(l.x, m.move[static_cast<std::size_t>(pick)]);
+    l.end_energy = fly_segment(l.k, l.x);
+    ++l.k;
+    ++l.j;
+  }
+
+  void start_lane(Lane& l, int leaf, std::uint64_t p) {
+    const Node& n = nodes_[leaf];
+    l.x = n.state;
+    l.end_energy = n.end_energy;
+    l.p = p;
+    l.call = 0;
+    l.k = n.depth;
+    l.j = 0;
+  }
+
+  void playout(std::uint64_t decision, std::uint64_t p) {
+    path_.clear();
+    const int leaf = descend(false);
+    Lane& l = lanes_[0];
+    start_lane(l, leaf, p);
+    while (l.k < params_.depth) lane_step(l, decision);
+    backup(path_.data(), path_.size(), l.end_energy - start_energy_);
+  }
+
+  // Playouts p0 .. p0 + count - 1 in flight together (MctsParams::batch):
+  // the same random moves per playout as sequentially, leaves chosen with
+  // the earlier ones of the batch as virtual visits.
+  void playout_batch(std::uint64_t decision, int p0, int count) {
+    path_.clear();
+    const auto n = static_cast<std::size_t>(count);
+    for (std::size_t b = 0; b < n; ++b) {
+      path_start_[b] = path_.size();
+      const int leaf = descend(true);
+      start_lane(lanes_[b], leaf, static_cast<std::uint64_t>(p0) + b);
+    }
+    path_start_[n] = path_.size();
+    // Undo the virtual visits; the backups below count each playout once.
+    for (const int i : path_) --hot_[static_cast<std::size_t>(i)].visits;
+    // Interleaved completions: one segment of every unfinished lane per round.
+    const int d = params_.depth;
+    for (bool busy = true; busy;) {
+      busy = false;
+      for (std::size_t b = 0; b < n; ++b)
+        if (lanes_[b].k < d) {
+          lane_step(lanes_[b], decision);
+          busy = true;
+        }
+    }
+    for (std::size_t b = 0; b < n; ++b)
+      backup(path_.data() + path_start_[b], path_start_[b + 1] - path_start_[b],
+             lanes_[b].end_energy - start_energy_);
+  }
+
+  D dynamics_;
+  MctsParams params_;
+  CounterRng rng_;
+  std::uint64_t glider_;
+  double interval_ = 0.5;
+  std::vector<double> log_table_, inv_sqrt_table_;
+  // The search's hot statistics, parallel to nodes_ (small, so that the
+  // selection's reads of a node's children stay in cache).
+  struct Hot {
+    double value = 0.0;
+    int visits = 0;
+    int first_child = -1;
+  };
+  struct Meta {
+    std::int8_t child_count = 0;
+    std::uint8_t depth = 0;
+  };
+  std::vector<Node> nodes_, scratch_;
+  std::vector<Hot> hot_;
+  std::vector<Meta> meta_;
+  std::vector<int> path_;  // the paths of the playouts in flight, one after another
+  std::array<std::size_t, MctsParams::max_batch + 1> path_start_{};
+  std::array<Lane, MctsParams::max_batch> lanes_{};
+  std::vector<double> times_;
+  plan_t<P> plan_;
+  WindGrid<plan_t<P>> grid_;
+  double grid_spacing_ = 0.0;  // non-dimensional; 0: no grid
+  typename detail::segment_map_slot<D>::type map_{};
+  const P* predictor_ = nullptr;
+  double t0_ = 0.0;
+  double start_energy_ = 0.0;
+  std::uint32_t stamp_ = 0;
+  int chosen_ = -1;
+};
+
+}  // namespace soaring
