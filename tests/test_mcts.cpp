@@ -96,7 +96,7 @@ struct ScriptedPilot {
   using dynamics_type = Glider;
   std::vector<int> moves;
   void observe(double, const Vec3&, const Vec3&) noexcept {}
-  [[nodiscard]] int decide(double, const GliderState&, std::uint64_t k) const {
+  [[nodiscard]] int decide(const GliderState&, double, std::uint64_t k) const {
     return moves.at(static_cast<std::size_t>(k));
   }
 };

@@ -73,7 +73,7 @@ class SchedulePilot {
   using dynamics_type = D;
   explicit SchedulePilot(const D& d) : step_(d.params().bank_step()) {}
   void observe(double, const Vec3&, const Vec3&) noexcept {}
-  [[nodiscard]] int decide(double, const typename D::State& s, std::uint64_t k) const {
+  [[nodiscard]] int decide(const typename D::State& s, double, std::uint64_t k) const {
     const int target = static_cast<int>(std::lround(4.0 * std::sin(static_cast<double>(k) / 5.0)));
     const int level = static_cast<int>(std::lround(s.bank / step_));
     return std::clamp(target - level, -1, 1);
@@ -457,7 +457,7 @@ TEST_CASE("the random sailplane pilot's walk is uniform over bank levels and ove
     SailplaneState s;
     s.lift_coefficient = 0.8;
     for (int k = 0; k < decisions; ++k) {
-      const int move = pilot.decide(0.0, s, static_cast<std::uint64_t>(k));
+      const int move = pilot.decide(s, 0.0, static_cast<std::uint64_t>(k));
       if (!d.allowed(s, move)) {
         ++refused;
         continue;

@@ -45,8 +45,8 @@ struct SamplingRandomPilot {
   RandomPilot<Glider> random;
   PartialPredictor gp;
   void observe(double t, const Vec3& x, const Vec3& w) { gp.observe(t, x, w); }
-  int decide(double t, const GliderState& s, std::uint64_t k) const {
-    return random.decide(t, s, k);
+  int decide(const GliderState& s, double t, std::uint64_t k) const {
+    return random.decide(s, t, k);
   }
 };
 

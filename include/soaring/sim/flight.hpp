@@ -262,7 +262,7 @@ class Flight {
     for (std::int64_t i = 0; i < count; ++i) {
       try {
         State& s = states_[i];
-        const int move = std::visit([&](auto& p) { return int(p.decide(t, s, k)); }, pilots_[i]);
+        const int move = std::visit([&](auto& p) { return int(p.decide(s, t, k)); }, pilots_[i]);
         detail::require(dynamics_.allowed(s, move), "Flight pilot move", move,
                         "a move the dynamics allows from the glider's state");
         dynamics_.apply(s, move);

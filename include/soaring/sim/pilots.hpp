@@ -7,7 +7,7 @@
 //   | -------------------- | ---- | ----------------------------------------------- |
 //   | P::dynamics_type     |      | the Dynamics model the pilot flies              |
 //   | p.observe(t, x, w)   | -    | the glider measured wind w at (t, x)            |
-//   | p.decide(t, s, k)    | int  | the move of decision k at time t from state s   |
+//   | p.decide(s, t, k)    | int  | the move of decision k from state s at time t   |
 //
 // Models: RandomPilot<D> (the random glider), MctsPilot<P, D> (a planner with
 // its own predictor, e.g. a GaussianProcess: the partial-information glider)
@@ -31,7 +31,7 @@ concept Pilot = Dynamics<typename P::dynamics_type> &&
                 requires(P p, double t, const Vec3& x, const Vec3& w,
                          const typename P::dynamics_type::State& s, std::uint64_t k) {
                   p.observe(t, x, w);
-                  { p.decide(t, s, k) } -> std::convertible_to<int>;
+                  { p.decide(s, t, k) } -> std::convertible_to<int>;
                 };
 
 // Uniformly random moves (RandomPolicy): the lower bound of the study.
@@ -42,7 +42,7 @@ class RandomPilot {
   RandomPilot(const D& dynamics, std::uint64_t seed, std::uint64_t glider)
       : policy_(dynamics, seed, glider) {}
   void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  [[nodiscard]] int decide(double /*t*/, const typename D::State& s,
+  [[nodiscard]] int decide(const typename D::State& s, double /*t*/,
                            std::uint64_t k) const noexcept {
     return policy_.decide(s, k);
   }
@@ -61,7 +61,7 @@ class MctsPilot {
       : predictor_(std::move(predictor)), planner_(dynamics, params, seed, glider) {}
 
   void observe(double t, const Vec3& x, const Vec3& w) { predictor_.observe(t, x, w); }
-  int decide(double t, const typename D::State& s, std::uint64_t k) {
+  int decide(const typename D::State& s, double t, std::uint64_t k) {
     last_ = planner_.decide(s, predictor_, t, k);
     return last_.move;
   }
@@ -88,7 +88,7 @@ class SharedMctsPilot {
       : predictor_(&predictor), planner_(dynamics, params, seed, glider) {}
 
   void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  int decide(double t, const typename D::State& s, std::uint64_t k) {
+  int decide(const typename D::State& s, double t, std::uint64_t k) {
     last_ = planner_.decide(s, *predictor_, t, k);
     return last_.move;
   }
