@@ -135,8 +135,8 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     const Glider glider;
     using Gp = GaussianProcess<Tabulated<KolmogorovKernel>>;
     const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wind.params()), 20.0, 40.0);
-    GpParams gp;
-    gp.memory = 10;
+    GpParams gp_params;
+    gp_params.memory = 10;
     MctsParams mp;
     mp.playouts = 300;
     mp.segment_map = fast;
@@ -147,7 +147,7 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     flight.on_decision([&full](const FourierWind& f) { full.update(f); });
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);
-      flight.add(MctsPilot<Gp>(Gp(table, gp), glider, mp, 4, i), s);
+      flight.add(MctsPilot<Gp>(Gp(table, gp_params), glider, mp, 4, i), s);
       flight.add(RandomPilot(glider, 4, 10 + i), s);
       flight.add(FullPilot(full, glider, mp, 4, 20 + i), s);
     }

@@ -337,17 +337,19 @@ TEST_CASE("MctsParams and the planner's grids reject bad values by name") {
 
 TEST_CASE("predictor, kernel and flight parameters reject bad values by name") {
   std::vector<Case> cases;
-  const auto gp = [](const GpParams& p) { p.validate(); };
-  member<GpParams, int>(cases, {}, gp, "GpParams.memory", [](GpParams& p, int v) { p.memory = v; },
+  const auto validate_gp_params = [](const GpParams& p) { p.validate(); };
+  member<GpParams, int>(cases, {}, validate_gp_params, "GpParams.memory",
+                        [](GpParams& p, int v) { p.memory = v; },
                         {1, 50, GpParams::max_memory}, {0, -1, GpParams::max_memory + 1, int_min_});
-  member<GpParams, double>(cases, {}, gp, "GpParams.nugget", [](GpParams& p, double v) { p.nugget = v; },
+  member<GpParams, double>(cases, {}, validate_gp_params, "GpParams.nugget",
+                           [](GpParams& p, double v) { p.nugget = v; },
                            {tiny_, 1e-6, 1.0}, {0.0, -1e-6, next(1.0, 2.0), nan_, inf_, -inf_});
-  member<GpParams, int>(cases, {}, gp, "GpParams.refactor_every",
+  member<GpParams, int>(cases, {}, validate_gp_params, "GpParams.refactor_every",
                         [](GpParams& p, int v) { p.refactor_every = v; }, {1, int_max_}, {0, -1, int_min_});
-  member<GpParams, double>(cases, {}, gp, "GpParams.min_pivot",
+  member<GpParams, double>(cases, {}, validate_gp_params, "GpParams.min_pivot",
                            [](GpParams& p, double v) { p.min_pivot = v; }, {tiny_, next(1.0, 0.0)},
                            {0.0, 1.0, -1e-9, nan_, inf_, -inf_});
-  member<GpParams, double>(cases, {}, gp, "GpParams.max_residual",
+  member<GpParams, double>(cases, {}, validate_gp_params, "GpParams.max_residual",
                            [](GpParams& p, double v) { p.max_residual = v; }, {tiny_, next(1.0, 0.0)},
                            {0.0, 1.0, -1e-9, nan_, inf_, -inf_});
   // The constructor validates, and needs a kernel with a variance > 0.

@@ -76,9 +76,9 @@ Path random_glide(const soaring::Scales& s, double box, double duration, double 
 
 template <class Kernel>
 soaring::GaussianProcess<Kernel> make_gp(const Kernel& k, int memory) {
-  soaring::GpParams gp;
-  gp.memory = memory;
-  return soaring::GaussianProcess<Kernel>(k, gp);
+  soaring::GpParams gp_params;
+  gp_params.memory = memory;
+  return soaring::GaussianProcess<Kernel>(k, gp_params);
 }
 
 }  // namespace

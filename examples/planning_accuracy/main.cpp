@@ -124,9 +124,9 @@ int main(int argc, char** argv) {
     fast.wind_grid.spacing = grid;
     fast.validate();
     reference.validate();
-    GpParams gp;
-    gp.memory = memory;
-    gp.validate();
+    GpParams gp_params;
+    gp_params.memory = memory;
+    gp_params.validate();
     const double l = glider.params().scales.length();
     const double t = glider.params().scales.time_to_nd(25.0);
 
@@ -153,8 +153,9 @@ int main(int argc, char** argv) {
       Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
       for (int i = 0; i < situations; ++i) {
         const auto id = static_cast<std::uint64_t>(i);
-        flight.add(SamplingRandomPilot{RandomPilot(glider, seed, id), PartialPredictor(table, gp)},
-                   initial_state(glider, wind.box_length(), seed, id));
+        flight.add(
+            SamplingRandomPilot{RandomPilot(glider, seed, id), PartialPredictor(table, gp_params)},
+            initial_state(glider, wind.box_length(), seed, id));
       }
       flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
       FullPredictor full(wind, full_information_params(glider.params(), coarse));

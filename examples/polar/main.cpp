@@ -121,14 +121,15 @@ int main(int argc, char** argv) {
               text(sc.velocity_to_si(c.sink)), radius);
     };
 
-    const GliderParams& gp = glider.params();
-    for (int level = 0; level <= gp.max_bank_level(); ++level) {
-      const double bank = level * gp.bank_step();
-      const Point c = closed_form(1.0, gp.lift_coefficient, gp.drag_coefficient, bank);
+    const GliderParams& glider_params = glider.params();
+    for (int level = 0; level <= glider_params.max_bank_level(); ++level) {
+      const double bank = level * glider_params.bank_step();
+      const Point c = closed_form(1.0, glider_params.lift_coefficient,
+                                  glider_params.drag_coefficient, bank);
       GliderState s;
       s.velocity = {c.airspeed, 0.0, 0.0};
       glider.set_bank(s, bank);
-      row("glider", bank, gp.lift_coefficient, integrate(glider, s), c);
+      row("glider", bank, glider_params.lift_coefficient, integrate(glider, s), c);
     }
     const SailplaneParams& p = sail.params();
     for (const double bank : {0.0, bank_deg * deg}) {

@@ -49,9 +49,9 @@ template <soaring::Dynamics D>
 void fly(const D& dynamics, const Options& o) {
   using namespace soaring;
   FourierWind wind(o.wind);
-  GpParams gp;
-  gp.memory = o.memory;
-  gp.validate();
+  GpParams gp_params;
+  gp_params.memory = o.memory;
+  gp_params.validate();
   o.planner.validate();
 
   FullPredictor full(wind, full_information_params(dynamics, o.planner));
@@ -67,8 +67,8 @@ void fly(const D& dynamics, const Options& o) {
     kind.push_back("random");
     flight.add(FullPilotOf<D>(full, dynamics, o.planner, o.wind.seed, id++), start);
     kind.push_back("full");
-    flight.add(PartialPilotOf<D>(PartialPredictor(table, gp), dynamics, o.planner, o.wind.seed,
-                                 id++),
+    flight.add(PartialPilotOf<D>(PartialPredictor(table, gp_params), dynamics, o.planner,
+                                 o.wind.seed, id++),
                start);
     kind.push_back("partial M=" + std::to_string(o.memory));
   }

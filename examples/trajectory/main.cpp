@@ -48,15 +48,16 @@ int main(int argc, char** argv) {
     const double first = std::round(tree_at / interval) * interval + 0.5 * interval;
     detail::require(first + 0.5 * interval <= duration, "--tree-at", tree_at,
                     "a time before the end of the flight (--time)");
-    GpParams gp;
-    gp.memory = memory;
+    GpParams gp_params;
+    gp_params.memory = memory;
     planner.validate();
     FourierWind wind(wind_params);
     const PartialKernel table =
         partial_kernel_table(wind_params, glider.params(), planner, memory);
     Flight<FourierWind, Glider, PartialPilot> flight(wind, glider);
-    flight.add(PartialPilot(PartialPredictor(table, gp), glider, planner, wind_params.seed, 0),
-               initial_state(glider, wind.box_length(), wind_params.seed, 0));
+    flight.add(
+        PartialPilot(PartialPredictor(table, gp_params), glider, planner, wind_params.seed, 0),
+        initial_state(glider, wind.box_length(), wind_params.seed, 0));
 
     std::filesystem::create_directories(out);
     std::fprintf(stderr, "trajectory: flying to %.2f s\n", first);
