@@ -31,7 +31,7 @@ template <Dynamics D>
 struct StraightPilot {
   using dynamics_type = D;
   void observe(double, const Vec3&, const Vec3&) noexcept {}
-  [[nodiscard]] int decide(double, const typename D::State&, std::uint64_t) const noexcept {
+  [[nodiscard]] int decide(const typename D::State&, double, std::uint64_t) const noexcept {
     return 0;  // the "hold" move of the bank control
   }
 };

@@ -53,22 +53,22 @@ class TaskPilot {
   explicit TaskPilot(P pilot) : self_(std::make_unique<Model<P>>(std::move(pilot))) {}
 
   void observe(double t, const Vec3& x, const Vec3& w) { self_->observe(t, x, w); }
-  int decide(double t, const typename D::State& s, std::uint64_t k) {
-    return self_->decide(t, s, k);
+  int decide(const typename D::State& s, double t, std::uint64_t k) {
+    return self_->decide(s, t, k);
   }
 
  private:
   struct Base {
     virtual ~Base() = default;
     virtual void observe(double t, const Vec3& x, const Vec3& w) = 0;
-    virtual int decide(double t, const typename D::State& s, std::uint64_t k) = 0;
+    virtual int decide(const typename D::State& s, double t, std::uint64_t k) = 0;
   };
   template <class P>
   struct Model final : Base {
     explicit Model(P p) : pilot(std::move(p)) {}
     void observe(double t, const Vec3& x, const Vec3& w) override { pilot.observe(t, x, w); }
-    int decide(double t, const typename D::State& s, std::uint64_t k) override {
-      return static_cast<int>(pilot.decide(t, s, k));
+    int decide(const typename D::State& s, double t, std::uint64_t k) override {
+      return static_cast<int>(pilot.decide(s, t, k));
     }
     P pilot;
   };
