@@ -21,12 +21,16 @@ doctest_discover_tests(soaring_tests
 
 # Long tests (label "long"): their own executable, run by
 # `ctest --test-dir <build> -L long`; the presets' test runs exclude them.
-add_executable(soaring_long_tests main.cpp long/woodbury_slides.cpp)
-target_link_libraries(soaring_long_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
-doctest_discover_tests(soaring_long_tests
-  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-  TEST_PREFIX "long."
-  PROPERTIES LABELS long TIMEOUT 1800)
+# SOARING_BUILD_LONG_TESTS=OFF skips building them (the asan preset).
+option(SOARING_BUILD_LONG_TESTS "Build the long tests (label long)" ON)
+if(SOARING_BUILD_LONG_TESTS)
+  add_executable(soaring_long_tests main.cpp long/woodbury_slides.cpp)
+  target_link_libraries(soaring_long_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
+  doctest_discover_tests(soaring_long_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    TEST_PREFIX "long."
+    PROPERTIES LABELS long TIMEOUT 1800)
+endif()
 
 # ---------------------------------------------------------------------------
 # Packaging tests: a tiny consumer project built against (1) an installed

@@ -133,7 +133,7 @@ class FourierWind {
     const int slices = slice_count();
     const std::uint64_t step = steps_;
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (parallel_ok())
+#pragma omp parallel for schedule(static) if (parallel_ok() && lattice_.size() >= parallel_min_modes)
 #endif
     for (int s = 0; s < slices; ++s) {
       const auto [begin, end] = slice_range(s);
@@ -215,6 +215,9 @@ class FourierWind {
   static constexpr int jet_points_per_pass = super_tile / jet_slots;
   // Mode-point products below which evaluation runs on the calling thread.
   static constexpr std::size_t parallel_min_work = std::size_t{1} << 20;
+  // Stored modes below which the OU update and the initial draw run on the
+  // calling thread (N = 32 and below: forking costs more than the work).
+  static constexpr std::size_t parallel_min_modes = std::size_t{1} << 15;
 
   [[nodiscard]] static bool parallel_ok() noexcept {
 #if defined(_OPENMP)
@@ -238,7 +241,7 @@ class FourierWind {
     const CounterRng rng(params_.seed, RngDomain::wind_initial);
     const int slices = slice_count();
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (parallel_ok())
+#pragma omp parallel for schedule(static) if (parallel_ok() && lattice_.size() >= parallel_min_modes)
 #endif
     for (int s = 0; s < slices; ++s) {
       const auto [begin, end] = slice_range(s);
