@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""The ablation table: every row's change of every cell against the baseline.
+
+usage: ablation.py <ablation dir> [--baseline NAME] [--out table.md]
+
+<ablation dir> holds one study output directory per row (baseline/,
+reference/, n32/, ...; each with tasks/<id>.csv, written by the study
+program). For every row and every cell (tau_c, kind, t_m) present in both the
+row and the baseline, the change of the climb rate is the mean over the
+gliders flown in both of (row - baseline), with its standard error SD / sqrt(n)
+of those paired differences: the same fields and starts (the same seed, field
+and glider index), so the field-to-field scatter shared by both cancels. The
+kinds full-scalar and partial-lattice are compared with full and partial.
+Also printed: the cell's baseline value and the row's value, each with its
+own SE over the gliders. Rows without finished tasks are skipped; a cell is
+marked with the number of pairs when it has fewer than the baseline.
+Markdown on stdout (and into --out).
+"""
+import csv
+import glob
+import math
+import os
+import re
+import sys
+from collections import defaultdict
+
+ID = re.compile(r"^(frozen|tau([0-9.eE+-]+))_([a-z][a-z0-9-]*)(?:_tm([0-9.eE+-]+))?_f([0-9]+)$")
+BASE_KIND = {"full-scalar": "full", "partial-lattice": "partial", "partial-se": "partial"}
+# Row order and labels of the table (the others follow alphabetically).
+ROWS = [
+    ("reference", "preset reference"),
+    ("playouts2000", "2000 playouts"),
+    ("full-scalar", "full information: ScalarDecay"),
+    ("lattice-kernel", "partial prior: LatticeKernel"),
+    ("n32", "N = 32"),
+    ("n128", "N = 128"),
+    ("euler-maruyama", "field by Euler-Maruyama"),
+    ("most-visited", "move: most visited"),
+    ("reuse-subtree", "subtree reuse"),
+    ("tree-proportional", "tree policy: proportional"),
+    ("tree-flt-min", "tree policy: proportional, FLT_MIN start"),
+]
+
+
+def read_gliders(out):
+    """{(tau, kind, t_m, field, glider): climb} from out/tasks/<id>.csv."""
+    result = {}
+    for path in glob.glob(os.path.join(out, "tasks", "*.csv")):
+        name = os.path.basename(path)[:-4]
+        m = ID.match(name)
+        if not m or name.endswith(".series"):
+            continue
+        tau = math.inf if m.group(1) == "frozen" else float(m.group(2))
+        kind = m.group(3)
+        t_m = float(m.group(4)) if m.group(4) else 0.0
+        field = int(m.group(5))
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                result[(tau, BASE_KIND.get(kind, kind), t_m, field, int(row["glider"]))] = \
+                    float(row["climb_mps"])
+    return result
+
+
+def mean_se(values):
+    n = len(values)
+    m = sum(values) / n
+    if n < 2:
+        return m, math.nan
+    var = sum((v - m) ** 2 for v in values) / (n - 1)
+    return m, math.sqrt(var / n)
+
+
+def cell_name(tau, kind, t_m):
+    t = "frozen" if math.isinf(tau) else f"tau {tau:g}"
+    return f"{t}, {kind}" + (f" {t_m:g} s" if kind == "partial" else "")
+
+
+def main(argv):
+    if len(argv) < 1:
+        print(__doc__)
+        return 2
+    root = argv[0]
+    baseline_name, out_file = "baseline", None
+    i = 1
+    while i < len(argv):
+        if argv[i] == "--baseline":
+            baseline_name = argv[i + 1]
+            i += 2
+        elif argv[i] == "--out":
+            out_file = argv[i + 1]
+            i += 2
+        else:
+            print(f"ablation.py: unknown argument {argv[i]}", file=sys.stderr)
+            return 2
+    base = read_gliders(os.path.join(root, baseline_name))
+    if not base:
+        print(f"ablation.py: no finished tasks in {os.path.join(root, baseline_name)}",
+              file=sys.stderr)
+        return 1
+    cells = sorted({k[:3] for k in base}, key=lambda c: (not math.isinf(c[0]), c[0],
+                                                         c[1] != "random", c[1] == "full", c[2]))
+    labels = dict(ROWS)
+    names = [r for r, _ in ROWS] + sorted(
+        d for d in os.listdir(root)
+        if os.path.isdir(os.path.join(root, d)) and d != baseline_name and d not in labels)
+    lines = ["| row | " + " | ".join(cell_name(*c) for c in cells) + " |",
+             "| --- |" + " ---: |" * len(cells)]
+    by_cell = defaultdict(list)
+    for k, v in base.items():
+        by_cell[k[:3]].append(v)
+    lines.append("| baseline (m/s) | " + " | ".join(
+        "{:+.3f} ± {:.3f}".format(*mean_se(by_cell[c])) for c in cells) + " |")
+    for name in names:
+        path = os.path.join(root, name)
+        if not os.path.isdir(path):
+            continue
+        row = read_gliders(path)
+        if not row:
+            continue
+        entries = []
+        for c in cells:
+            pairs = [row[k] - base[k] for k in base if k[:3] == c and k in row]
+            if not pairs:
+                entries.append("")
+                continue
+            m, se = mean_se(pairs)
+            mark = "" if len(pairs) == len(by_cell[c]) else f" (n = {len(pairs)})"
+            entries.append(f"{m:+.3f} ± {se:.3f}{mark}")
+        lines.append(f"| {labels.get(name, name)} | " + " | ".join(entries) + " |")
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    if out_file:
+        with open(out_file, "w") as f:
+            f.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
