@@ -20,6 +20,7 @@ include(CMakePackageConfigHelpers)
 option(SOARING_BUILD_TESTS "Build the doctest suite and the packaging tests" ${PROJECT_IS_TOP_LEVEL})
 option(SOARING_BUILD_EXAMPLES "Build the example programs under examples/" ${PROJECT_IS_TOP_LEVEL})
 option(SOARING_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks under bench/" OFF)
+option(SOARING_BUILD_PYTHON "Build the Python module soaring (pybind11) under python/; skipped with a warning if pybind11 or Python is missing" OFF)
 option(SOARING_BUILD_HEADER_CHECKS "Compile every public header on its own (self-containment check)" OFF)
 option(SOARING_WARNINGS_AS_ERRORS "Add -Werror to soaring's own targets (tests, examples, benches)" OFF)
 option(SOARING_NATIVE "Add -march=native to soaring's own targets (tests, examples, benches)" OFF)
@@ -138,6 +139,10 @@ endif()
 if(SOARING_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+set(SOARING_HAVE_PYTHON OFF)   # set by python/ when the module is built
+if(SOARING_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---------------------------------------------------------------------------
 # Install: headers, exported target, package config + version + find modules.
@@ -175,5 +180,6 @@ endif()
 if(PROJECT_IS_TOP_LEVEL)
   message(STATUS "soaring ${PROJECT_VERSION}: tests=${SOARING_BUILD_TESTS} "
     "examples=${SOARING_BUILD_EXAMPLES} benchmarks=${SOARING_BUILD_BENCHMARKS} "
+    "python=${SOARING_HAVE_PYTHON} "
     "openmp=${SOARING_HAVE_OPENMP} native=${SOARING_NATIVE} werror=${SOARING_WARNINGS_AS_ERRORS}")
 endif()

@@ -1,0 +1,151 @@
+# The Python module `soaring` (docs/python.md): a pybind11 extension
+# soaring._soaring plus the pure-Python package files (soaring/__init__.py,
+# soaring/env.py, ...).
+#
+# Build tree: <build>/python/soaring/ holds the extension and copies of the
+# package files, so `PYTHONPATH=<build>/python python3 -c "import soaring"`
+# works without installing (the tests do this).
+#
+# Install: `cmake --install <build>` puts the package into
+# <prefix>/${SOARING_PYTHON_INSTALL_DIR}. The default is the interpreter's
+# platlib relative to the prefix when the platlib lies under it (Debian's
+# python3 with the default prefix /usr/local: lib/python3.11/dist-packages,
+# which is on its sys.path), and lib/python3.X/site-packages (the
+# posix_prefix scheme) otherwise; set SOARING_PYTHON_INSTALL_DIR to choose.
+#
+# Interpreter: Python3_EXECUTABLE if given; otherwise the first of the
+# python3 on PATH and /usr/bin/python3 that can import numpy (a python3
+# without NumPy earlier on PATH, e.g. a pyenv shim, is skipped).
+#
+# Flags: the module is compiled with soaring_dev_flags, i.e. with the same
+# -march=native as the tests and the C++ oracle (python/tests/oracle.cpp), so
+# that both paths give the same floating-point results.
+
+if(NOT DEFINED Python3_EXECUTABLE)
+  find_program(_soaring_path_python3 NAMES python3 NO_CACHE)
+  foreach(_candidate IN ITEMS "${_soaring_path_python3}" /usr/bin/python3)
+    if(_candidate AND EXISTS "${_candidate}")
+      execute_process(COMMAND "${_candidate}" -c "import numpy"
+        RESULT_VARIABLE _soaring_numpy_rc OUTPUT_QUIET ERROR_QUIET)
+      if(_soaring_numpy_rc EQUAL 0)
+        set(Python3_EXECUTABLE "${_candidate}" CACHE FILEPATH
+          "Python interpreter the soaring module is built for")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(NOT Python3_FOUND)
+  message(WARNING "soaring: SOARING_BUILD_PYTHON=ON but no Python 3 interpreter with headers "
+    "(Debian: python3-dev) was found; the Python module is not built")
+  return()
+endif()
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy; print(numpy.__version__)"
+  RESULT_VARIABLE _soaring_numpy_rc OUTPUT_VARIABLE _soaring_numpy_version
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT _soaring_numpy_rc EQUAL 0)
+  message(WARNING "soaring: ${Python3_EXECUTABLE} cannot import numpy (Debian: python3-numpy); "
+    "the Python module is not built")
+  return()
+endif()
+find_package(pybind11 2.6 CONFIG)
+if(NOT pybind11_FOUND)
+  message(WARNING "soaring: SOARING_BUILD_PYTHON=ON but pybind11 was not found "
+    "(Debian: pybind11-dev); the Python module is not built")
+  return()
+endif()
+set(SOARING_HAVE_PYTHON ON PARENT_SCOPE)
+message(STATUS "soaring: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}, "
+  "NumPy ${_soaring_numpy_version}, pybind11 ${pybind11_VERSION})")
+
+set(SOARING_PYTHON_PACKAGE_DIR "${CMAKE_CURRENT_BINARY_DIR}/soaring")
+
+# NO_EXTRAS: no link-time optimisation and no stripping, so the module's code
+# is compiled exactly as the C++ programs it is compared with.
+pybind11_add_module(soaring_python MODULE NO_EXTRAS
+  src/module.cpp
+  src/wind.cpp
+  src/kernels.cpp
+  src/dynamics.cpp
+  src/flight.cpp
+  src/env.cpp)
+target_link_libraries(soaring_python PRIVATE soaring::soaring soaring_dev_flags)
+set_target_properties(soaring_python PROPERTIES
+  OUTPUT_NAME _soaring
+  LIBRARY_OUTPUT_DIRECTORY "${SOARING_PYTHON_PACKAGE_DIR}"
+  CXX_VISIBILITY_PRESET hidden)
+
+# The pure-Python files, copied next to the extension at build time.
+set(_soaring_python_files __init__.py env.py spaces.py)
+set(_soaring_python_copies "")
+foreach(_f IN LISTS _soaring_python_files)
+  add_custom_command(
+    OUTPUT "${SOARING_PYTHON_PACKAGE_DIR}/${_f}"
+    COMMAND "${CMAKE_COMMAND}" -E copy_if_different
+      "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}" "${SOARING_PYTHON_PACKAGE_DIR}/${_f}"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}"
+    COMMENT "soaring: python/soaring/${_f}"
+    VERBATIM)
+  list(APPEND _soaring_python_copies "${SOARING_PYTHON_PACKAGE_DIR}/${_f}")
+endforeach()
+add_custom_target(soaring_python_files ALL DEPENDS ${_soaring_python_copies})
+add_dependencies(soaring_python soaring_python_files)
+
+# ---------------------------------------------------------------------------
+# Install into site-packages (see the top of this file).
+# ---------------------------------------------------------------------------
+if(NOT DEFINED SOARING_PYTHON_INSTALL_DIR)
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" -c
+      "import sysconfig; print(sysconfig.get_path('platlib'))"
+    OUTPUT_VARIABLE _soaring_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  file(RELATIVE_PATH _soaring_rel "${CMAKE_INSTALL_PREFIX}" "${_soaring_platlib}")
+  if(_soaring_platlib AND NOT _soaring_rel MATCHES "^\\.\\.")
+    set(_soaring_default "${_soaring_rel}")
+  else()
+    set(_soaring_default
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+  endif()
+  set(SOARING_PYTHON_INSTALL_DIR "${_soaring_default}" CACHE STRING
+    "Install directory of the Python package soaring, relative to the prefix")
+endif()
+if(SOARING_INSTALL)
+  install(TARGETS soaring_python
+    LIBRARY DESTINATION "${SOARING_PYTHON_INSTALL_DIR}/soaring" COMPONENT python)
+  list(TRANSFORM _soaring_python_files PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/soaring/"
+    OUTPUT_VARIABLE _soaring_python_sources)
+  install(FILES ${_soaring_python_sources}
+    DESTINATION "${SOARING_PYTHON_INSTALL_DIR}/soaring" COMPONENT python)
+endif()
+
+# ---------------------------------------------------------------------------
+# Tests: one ctest per python/tests/test_*.py (pytest, label "python"), with
+# the build tree's package on PYTHONPATH and the C++ oracle's path in
+# SOARING_PY_ORACLE.
+# ---------------------------------------------------------------------------
+if(SOARING_BUILD_TESTS)
+  add_executable(soaring_py_oracle tests/oracle.cpp)
+  target_link_libraries(soaring_py_oracle PRIVATE soaring::soaring soaring_dev_flags)
+
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import pytest"
+    RESULT_VARIABLE _soaring_pytest_rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _soaring_pytest_rc EQUAL 0)
+    message(WARNING "soaring: ${Python3_EXECUTABLE} cannot import pytest (Debian: "
+      "python3-pytest); the Python tests are not registered")
+  else()
+    file(GLOB _soaring_py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py")
+    foreach(_test IN LISTS _soaring_py_tests)
+      get_filename_component(_name "${_test}" NAME_WE)
+      add_test(NAME python.${_name}
+        COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${_test}"
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+      set_tests_properties(python.${_name} PROPERTIES
+        LABELS python
+        TIMEOUT 300
+        ENVIRONMENT
+          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=2")
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,424 @@
+"""An environment for learned soaring policies (docs/python.md#the-environment).
+
+``SoaringEnv`` follows the Gymnasium API (``reset(seed=...) -> obs, info``,
+``step(action) -> obs, reward, terminated, truncated, info``,
+``action_space``, ``observation_space``) without requiring gymnasium; if
+gymnasium is importable it is the base class and the environment is
+registered as ``soaring/Soaring-v0``. ``SoaringVectorEnv`` flies several
+gliders in one field at once (the study's gliders of a field), with arrays
+of actions, rewards and flags.
+
+One step is one decision interval (0.5 s for the paper's glider). The glider
+is the study's: glider ``g`` of field ``k`` starts at
+``initial_state(dynamics, box, field_seed(seed, k), g)`` in the study's field
+``k`` (``soaring.field_seed``), so a policy is compared with the study's
+gliders on the same fields and starts, by the same statistic
+(``evaluate``: the least-squares slope of altitude over a window).
+
+Action: ``Discrete(3)`` for the Glider, the bank move ``action - 1`` (-1, 0,
++1 steps); ``Discrete(9)`` for the Sailplane, the move code ``action - 4 =
+b + 3 l`` (bank move ``b = action % 3 - 1``, lift-coefficient move
+``l = action // 3 - 1``). A move that would leave a control's range holds
+that control (as the study's random glider does).
+
+Observation (``float32``, SI; names in ``env.observation_names``): what the
+partial-information glider knows,
+
+- its own state: ground velocity ``u_x, u_y, u_z`` [m/s], ``bank_deg``,
+  ``lift_coefficient``, ``airspeed`` [m/s];
+- its last ``history`` samples of the wind, newest first (sample 0 is the
+  current instant, then one every sample interval): ``s{j}_dx, s{j}_dy,
+  s{j}_dz`` [m], the sample's position relative to the glider, and
+  ``s{j}_wx, s{j}_wy, s{j}_wz`` [m/s], the wind it measured there (early in
+  an episode the oldest sample is repeated);
+- optionally, for each of ``gp_points`` (forward, left, up offsets [m] in
+  the frame of the horizontal ground velocity), the Gaussian process's
+  predicted mean wind ``gp{p}_mean_x, _y, _z`` [m/s] and variance
+  ``gp{p}_var`` [m^2/s^2] there, at the time the glider would reach it at its
+  current ground speed. The GP is the partial-information glider's
+  (``memory`` samples, the Kolmogorov kernel table of the study).
+
+Reward: the energy gain over the decision interval, the change of the energy
+height ``V^2 / (2 g) + z`` [m] (``info["energy"]``). Episodes last
+``episode_seconds``; ``truncated`` is then set (``terminated`` is never: the
+model has no ground).
+
+Baselines (``policy(obs) -> action``, reading the environment's state):
+``RandomPolicy(env)`` (the study's random glider), ``MctsPolicy(env,
+"partial")`` and ``MctsPolicy(env, "full")`` (the study's MCTS gliders with
+the partial-information GP memory and with full information).
+"""
+
+import math
+
+import numpy as np
+
+from . import _soaring
+from . import spaces as _spaces
+from . import glider_climb_rate
+
+try:  # gymnasium is optional
+    import gymnasium as _gym
+except ImportError:  # pragma: no cover - depends on the machine
+    _gym = None
+
+if _gym is not None:  # pragma: no cover
+    _EnvBase = _gym.Env
+    _Discrete = _gym.spaces.Discrete
+    _Box = _gym.spaces.Box
+else:
+    _EnvBase = object
+    _Discrete = _spaces.Discrete
+    _Box = _spaces.Box
+
+__all__ = [
+    "SoaringEnv",
+    "SoaringVectorEnv",
+    "RandomPolicy",
+    "MctsPolicy",
+    "evaluate",
+    "observation_names",
+]
+
+
+def observation_names(history=8, gp_points=0):
+    """The names of the observation's entries, in order."""
+    names = ["u_x", "u_y", "u_z", "bank_deg", "lift_coefficient", "airspeed"]
+    for j in range(history):
+        names += [f"s{j}_{c}" for c in ("dx", "dy", "dz", "wx", "wy", "wz")]
+    for p in range(gp_points):
+        names += [f"gp{p}_mean_x", f"gp{p}_mean_y", f"gp{p}_mean_z", f"gp{p}_var"]
+    return names
+
+
+class _Core:
+    """What SoaringEnv and SoaringVectorEnv share: the configuration, the
+    field and glider choice, and the C++ core."""
+
+    metadata = {"render_modes": []}
+    render_mode = None
+
+    def __init__(self, *, wind=None, dynamics=None, episode_seconds=100.0, fields=10, seed=1,
+                 gliders_per_field=20, history=8, memory=40, gp_points=(), planner=None,
+                 flight=None, initial="paper", num_gliders=1):
+        self.wind_params = _soaring.WindParams() if wind is None else wind.copy()
+        self.wind_params.validate()
+        self.dynamics = _soaring.Glider() if dynamics is None else dynamics
+        self.planner = _soaring.MctsParams() if planner is None else planner
+        self.flight_params = _soaring.FlightParams() if flight is None else flight
+        self.study_seed = int(seed)
+        if isinstance(fields, (int, np.integer)):
+            if fields < 1:
+                raise ValueError(f"fields: expected a positive count or a list of field indices, got {fields}")
+            self.fields = list(range(int(fields)))
+        else:
+            self.fields = [int(k) for k in fields]
+            if not self.fields or min(self.fields) < 0:
+                raise ValueError("fields: expected a non-empty list of field indices >= 0")
+        self.gliders_per_field = int(gliders_per_field)
+        if self.gliders_per_field < 1:
+            raise ValueError(f"gliders_per_field: expected >= 1, got {gliders_per_field}")
+        self.num_gliders = int(num_gliders)
+        if not 1 <= self.num_gliders <= self.gliders_per_field:
+            raise ValueError(
+                f"num_gliders: expected 1..gliders_per_field = {self.gliders_per_field}, got {num_gliders}")
+        interval = self.dynamics.decision_interval
+        steps = episode_seconds / interval
+        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9):
+            raise ValueError(
+                f"episode_seconds: expected a positive multiple of the decision interval {interval} s, got {episode_seconds}")
+        self.episode_seconds = float(episode_seconds)
+        self.episode_steps = int(round(steps))
+        gp = np.asarray(gp_points, dtype=np.float64).reshape(-1, 3) if len(gp_points) else np.zeros((0, 3))
+        self.gp_points = gp
+        self.history = int(history)
+        self.memory = int(memory)
+        self.core = _soaring.EnvCore(
+            self.wind_params, self.dynamics, flight=self.flight_params, history=self.history,
+            memory=self.memory, gp_points=gp, planner=self.planner, initial=initial)
+        self.observation_names = observation_names(self.history, len(gp))
+        moves = self.core.all_moves
+        self.move_offset = int(min(moves))
+        self._moves = len(moves)
+        self._np_random = None
+        self.field = None
+        self.field_seed_value = None
+        self.glider_ids = None
+        self._energy = None
+        self._steps = 0
+
+    # ---- Gymnasium plumbing ----
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            self._np_random = np.random.default_rng()
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value):
+        self._np_random = value
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def close(self):
+        pass
+
+    def render(self):
+        return None
+
+    # ---- the episode ----
+
+    def obs_index(self, name):
+        """Index of an observation entry by name (see observation_names)."""
+        return self.observation_names.index(name)
+
+    def _choose(self, seed, options):
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+            self.action_space.seed(int(np.random.default_rng(seed).integers(2**31)))
+        options = {} if options is None else dict(options)
+        rng = self.np_random
+        if "field" in options:
+            k = int(options["field"])
+        else:
+            k = int(self.fields[int(rng.integers(len(self.fields)))])
+        if "gliders" in options:
+            ids = [int(g) for g in options["gliders"]]
+        elif "glider" in options:
+            ids = [int(options["glider"])]
+        elif self.num_gliders == 1:
+            ids = [int(rng.integers(self.gliders_per_field))]
+        else:
+            ids = [int(g) for g in np.sort(rng.choice(self.gliders_per_field, self.num_gliders, replace=False))]
+        if len(ids) != self.num_gliders or min(ids) < 0:
+            raise ValueError(f"reset options: expected {self.num_gliders} glider indices >= 0, got {ids}")
+        return k, ids
+
+    def _reset_core(self, seed, options):
+        k, ids = self._choose(seed, options)
+        self.field = k
+        self.field_seed_value = _soaring.field_seed(self.study_seed, k)
+        self.glider_ids = ids
+        self.core.reset(self.field_seed_value, ids)
+        self._energy = self.core.energies()
+        self._steps = 0
+
+    def _moves_of(self, actions):
+        actions = np.asarray(actions)
+        if actions.shape != (self.num_gliders,) or not np.issubdtype(actions.dtype, np.integer):
+            if actions.shape == (self.num_gliders,) and np.issubdtype(actions.dtype, np.floating) \
+                    and np.all(actions == np.round(actions)):
+                actions = actions.astype(np.int64)
+            else:
+                raise ValueError(
+                    f"step action: expected {'an integer' if self.num_gliders == 1 else f'{self.num_gliders} integers'} "
+                    f"in 0..{self._moves - 1}, got {actions!r}")
+        if np.any(actions < 0) or np.any(actions >= self._moves):
+            raise ValueError(f"step action: expected integers in 0..{self._moves - 1}, got {actions!r}")
+        return [int(a) + self.move_offset for a in actions]
+
+    def _step_core(self, actions):
+        if self._energy is None:
+            raise RuntimeError("step() before reset()")
+        if self._steps >= self.episode_steps:
+            raise RuntimeError("the episode has ended (truncated): call reset()")
+        self.core.step(self._moves_of(actions))
+        self._steps += 1
+        energy = self.core.energies()
+        reward = energy - self._energy
+        self._energy = energy
+        truncated = self._steps >= self.episode_steps
+        return reward, truncated
+
+    def _info(self):
+        return {
+            "t": self.core.time,
+            "decision": self.core.decision,
+            "field": self.field,
+            "field_seed": self.field_seed_value,
+            "energy": self._energy.copy(),
+            "z": self.core.altitudes(),
+            "position": self.core.positions(),
+        }
+
+    def track(self, g=0):
+        """Glider g's recorded rows so far (FLIGHT_ROW_DTYPE, SI)."""
+        return self.core.track(g)
+
+    def climb_rate(self, t0, t1, g=0):
+        """The study's climb rate of glider g over [t0, t1] s of this episode."""
+        return glider_climb_rate(self.core.track(g), t0, t1, self.flight_params.record_interval)
+
+
+class SoaringEnv(_Core, _EnvBase):
+    """One glider of the study in one of its fields (Gymnasium API).
+
+    Keyword arguments: ``wind`` (WindParams: n, box, sigma, tau_c; its seed is
+    replaced by the field's), ``dynamics`` (Glider() or Sailplane()),
+    ``episode_seconds`` (100), ``fields`` (a count, fields 0..count-1, or a
+    list of field indices), ``seed`` (the study's seed of the field seeds, 1),
+    ``gliders_per_field`` (the glider indices drawn from, 20), ``history``
+    (samples in the observation, 8), ``memory`` (GP window M, 40; 0 disables
+    the GP and the partial-information baseline), ``gp_points`` ((P, 3)
+    offsets [m]), ``planner`` (MctsParams of the MCTS baselines and the GP's
+    kernel table), ``flight`` (FlightParams), ``initial`` ("paper").
+
+    ``reset(seed=s)`` seeds the environment's generator, which then draws the
+    field and the glider (a given seed gives the same episode);
+    ``reset(options={"field": k, "glider": g})`` picks them.
+    """
+
+    def __init__(self, **kwargs):
+        if kwargs.get("num_gliders", 1) != 1:
+            raise ValueError("SoaringEnv flies one glider; use SoaringVectorEnv for several")
+        _Core.__init__(self, **kwargs)
+        self.action_space = _Discrete(self._moves)
+        n = len(self.observation_names)
+        self.observation_space = _Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        self._reset_core(seed, options)
+        info = self._info()
+        info["glider"] = self.glider_ids[0]
+        return self._obs(), self._scalar_info(info)
+
+    def step(self, action):
+        reward, truncated = self._step_core([action] if np.ndim(action) == 0 else action)
+        info = self._scalar_info(self._info())
+        info["glider"] = self.glider_ids[0]
+        return self._obs(), float(reward[0]), False, bool(truncated), info
+
+    def _obs(self):
+        return self.core.observation()[0].astype(np.float32)
+
+    @staticmethod
+    def _scalar_info(info):
+        info["energy"] = float(info["energy"][0])
+        info["z"] = float(info["z"][0])
+        info["position"] = info["position"][0]
+        return info
+
+
+class SoaringVectorEnv(_Core):
+    """``num_gliders`` gliders of the study in one field, stepped together.
+
+    ``reset(seed=None, options=None) -> obs (G, D), info``; ``options``
+    ``{"field": k, "gliders": [g, ...]}``, otherwise the field and G distinct
+    gliders are drawn. ``step(actions (G,)) -> obs, rewards (G,), terminated
+    (G,), truncated (G,), info``; all gliders end their episode together
+    (call reset() after it). ``single_action_space`` and
+    ``single_observation_space`` are one glider's, ``action_space`` and
+    ``observation_space`` the batch's (for the Glider: actions in 0..2).
+    Other keyword arguments as SoaringEnv.
+    """
+
+    def __init__(self, num_gliders=4, **kwargs):
+        _Core.__init__(self, num_gliders=num_gliders, **kwargs)
+        n = len(self.observation_names)
+        self.single_action_space = _Discrete(self._moves)
+        self.single_observation_space = _Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
+        self.action_space = _Box(0, self._moves - 1, shape=(self.num_gliders,), dtype=np.int64)
+        self.observation_space = _Box(-np.inf, np.inf, shape=(self.num_gliders, n), dtype=np.float32)
+
+    @property
+    def num_envs(self):
+        return self.num_gliders
+
+    def reset(self, *, seed=None, options=None):
+        self._reset_core(seed, options)
+        info = self._info()
+        info["gliders"] = list(self.glider_ids)
+        return self.core.observation().astype(np.float32), info
+
+    def step(self, actions):
+        reward, truncated = self._step_core(actions)
+        info = self._info()
+        info["gliders"] = list(self.glider_ids)
+        g = self.num_gliders
+        return (self.core.observation().astype(np.float32), reward, np.zeros(g, dtype=bool),
+                np.full(g, truncated), info)
+
+
+class _Planned:
+    """policy(obs) -> action from the C++ core's planners at the current instant."""
+
+    kind = None
+
+    def __init__(self, env):
+        self.env = env.unwrapped
+
+    def __call__(self, obs=None):
+        moves = np.asarray(self.env.core.plan(self.kind), dtype=np.int64) - self.env.move_offset
+        if isinstance(self.env, SoaringVectorEnv):
+            return moves
+        return np.int64(moves[0])
+
+
+class RandomPolicy(_Planned):
+    """The study's random glider: uniform moves, keyed by (field seed, glider,
+    decision), a control at its limit held (soaring::RandomPolicy)."""
+
+    kind = "random"
+
+
+class MctsPolicy(_Planned):
+    """The study's MCTS glider: ``information="partial"`` plans in the
+    Gaussian process of its own samples (the environment's memory M),
+    ``"full"`` in the exact conditional mean of the whole field. The planner
+    is the environment's ``planner`` (MctsParams), keyed by (field seed,
+    glider) as in the study."""
+
+    def __init__(self, env, information="partial"):
+        if information not in ("partial", "full"):
+            raise ValueError(f"MctsPolicy information: expected 'partial' or 'full', got {information!r}")
+        super().__init__(env)
+        self.kind = information
+
+
+def evaluate(env, policy, episodes, t0, t1):
+    """Flies ``policy`` (obs -> action) through whole episodes and returns the
+    study's statistics: per episode the climb rate (slope of altitude over
+    [t0, t1] s) and the energy gain (slope of the energy height), with their
+    mean and standard error.
+
+    ``episodes`` is a list of (field, glider) pairs for a SoaringEnv, or of
+    (field, [gliders]) pairs for a SoaringVectorEnv. Returns a dict of arrays
+    ``climb``, ``energy_gain`` (m/s), ``field``, ``glider`` and the numbers
+    ``climb_mean``, ``climb_se``, ``energy_gain_mean``, ``energy_gain_se``.
+    """
+    base = env.unwrapped
+    climb, gain, fields, gliders = [], [], [], []
+    vector = isinstance(base, SoaringVectorEnv)
+    for k, g in episodes:
+        options = {"field": k, "gliders": list(g)} if vector else {"field": k, "glider": g}
+        obs, _ = env.reset(options=options)
+        done = False
+        while not done:
+            obs, _, terminated, truncated, _ = env.step(policy(obs))
+            done = np.all(terminated) or np.all(truncated)
+        ri = base.flight_params.record_interval
+        for i, gi in enumerate(base.glider_ids):
+            track = base.track(i)
+            climb.append(glider_climb_rate(track, t0, t1, ri))
+            gain.append(glider_climb_rate(track, t0, t1, ri, column="energy"))
+            fields.append(k)
+            gliders.append(gi)
+    climb = np.asarray(climb)
+    gain = np.asarray(gain)
+    n = len(climb)
+    se = (lambda a: float(a.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan"))
+    return {
+        "climb": climb, "energy_gain": gain, "field": np.asarray(fields), "glider": np.asarray(gliders),
+        "climb_mean": float(climb.mean()), "climb_se": se(climb),
+        "energy_gain_mean": float(gain.mean()), "energy_gain_se": se(gain),
+    }
+
+
+if _gym is not None:  # pragma: no cover
+    try:
+        _gym.register(id="soaring/Soaring-v0", entry_point="soaring.env:SoaringEnv")
+    except Exception:  # already registered
+        pass

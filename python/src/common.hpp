@@ -1,0 +1,127 @@
+#pragma once
+// Shared helpers of the Python bindings (docs/python.md): argument checks that
+// raise ValueError naming the argument and the expected shape, and the
+// conversions between NumPy arrays and the library's Vec3 spans.
+//
+// soaring is included before pybind11 (and so before any Eigen include of
+// pybind11's): the GP header suppresses GCC's false AVX-512 warnings only
+// when it is the first to include Eigen (docs/gaussian_process.md).
+
+#include <soaring/soaring.hpp>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace soaring::python {
+
+namespace py = pybind11;
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// "(2, 3)" for an array's shape.
+std::string shape_text(const py::array& a);
+
+// Raises ValueError with `what` (no parameter name of the library).
+[[noreturn]] void value_error(const std::string& what);
+
+// A float64 C-contiguous view of `obj` (copied if needed); ValueError naming
+// `name` if it cannot be converted.
+Array as_array(const py::handle& obj, const std::string& name);
+
+// Points of shape (n, 3), or one point of shape (3,) (then `single` is set).
+// ValueError naming `name` and the expected shape otherwise.
+std::vector<Vec3> as_points(const py::handle& obj, const std::string& name, bool* single);
+// One 3-vector (shape (3,)).
+Vec3 as_vec3(const py::handle& obj, const std::string& name);
+// Values of any shape, flattened.
+std::vector<double> as_values(const py::handle& obj, const std::string& name);
+
+// (n, 3) array of `v` (or (3,) when `single`).
+py::array_t<double> to_array(std::span<const Vec3> v, bool single = false);
+py::array_t<double> to_array(const Vec3& v);
+py::array_t<double> to_array(std::span<const double> v);
+
+// InitialCondition from "paper" / "reference".
+InitialCondition initial_condition(const std::string& kind);
+
+// The tables offered to Python (double storage): Tabulated<KolmogorovKernel>
+// or Tabulated<LatticeKernel>.
+struct TabulatedKernel {
+  std::variant<Tabulated<KolmogorovKernel>, Tabulated<LatticeKernel>> table;
+};
+
+// Registration of each part of the module (one translation unit each).
+void register_wind(py::module_& m);
+void register_kernels(py::module_& m);
+void register_dynamics(py::module_& m);
+void register_flight(py::module_& m);
+void register_env(py::module_& m);
+
+}  // namespace soaring::python
+
+// ---------------------------------------------------------------------------
+// Parameter structs: keyword-only constructors that set the named fields of a
+// default-constructed struct and validate it (the library's messages, raised
+// as soaring.InvalidArgument, a ValueError), repr, copy and replace(**kw).
+// ---------------------------------------------------------------------------
+namespace soaring::python {
+
+template <class T, class Validate>
+void bind_params(py::class_<T>& cls, std::vector<std::string> fields, Validate validate) {
+  const std::string name = py::str(cls.attr("__name__"));
+  const auto set = [name, fields](T& p, const py::kwargs& kw) {
+    py::object o = py::cast(&p, py::return_value_policy::reference);
+    for (const auto& item : kw) {
+      const std::string key = py::str(item.first);
+      if (std::find(fields.begin(), fields.end(), key) == fields.end())
+        throw py::type_error(name + "() got an unexpected keyword argument '" + key + "'");
+      o.attr(key.c_str()) = item.second;
+    }
+  };
+  cls.def(py::init([set, validate](const py::kwargs& kw) {
+            T p{};
+            set(p, kw);
+            validate(p);
+            return p;
+          }),
+          ("Keyword arguments: the fields (" + [&] {
+            std::string s;
+            for (const auto& f : fields) s += (s.empty() ? "" : ", ") + f;
+            return s;
+          }() + "); validated like the C++ struct (ValueError naming the field).")
+              .c_str());
+  cls.def("__repr__", [name, fields](const T& p) {
+    py::object o = py::cast(p);
+    std::string s = name + "(";
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (i > 0) s += ", ";
+      s += fields[i] + "=" + std::string(py::repr(o.attr(fields[i].c_str())));
+    }
+    return s + ")";
+  });
+  cls.def("copy", [](const T& p) { return p; });
+  cls.def("__copy__", [](const T& p) { return p; });
+  cls.def("__deepcopy__", [](const T& p, const py::dict&) { return p; }, py::arg("memo"));
+  cls.def(
+      "replace",
+      [set, validate](const T& p, const py::kwargs& kw) {
+        T q = p;
+        set(q, kw);
+        validate(q);
+        return q;
+      },
+      "A copy with the given fields changed (validated).");
+  cls.def("validate", [validate](const T& p) { validate(p); });
+  cls.def_property_readonly_static("fields", [fields](const py::object&) { return fields; });
+}
+
+}  // namespace soaring::python
