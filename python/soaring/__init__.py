@@ -42,9 +42,11 @@ from ._soaring import (  # noqa: F401
     WindSampling,
     climb_rate,
     field_seed,
+    get_max_threads,
     initial_state,
     openmp,
     partial_kernel_table,
+    set_num_threads,
 )
 
 import numpy as _np
@@ -56,6 +58,7 @@ __all__ = [
     "SailplaneParams", "SailplaneState", "Scales", "SquaredExponentialKernel",
     "TabulatedKernel", "WindParams", "WindSampling", "climb_rate", "field_seed",
     "initial_state", "openmp", "partial_kernel_table", "fly", "glider_climb_rate",
+    "set_num_threads", "get_max_threads", "track_columns",
 ]
 
 __version__ = "0.1.0"

@@ -84,7 +84,23 @@ void bind_params(py::class_<T>& cls, std::vector<std::string> fields, Validate v
       const std::string key = py::str(item.first);
       if (std::find(fields.begin(), fields.end(), key) == fields.end())
         throw py::type_error(name + "() got an unexpected keyword argument '" + key + "'");
-      o.attr(key.c_str()) = item.second;
+      py::object value = py::reinterpret_borrow<py::object>(item.second);
+      // An enum field also takes the name of a member ("best_mean").
+      const py::object type = py::type::of(o.attr(key.c_str()));
+      if (py::isinstance<py::str>(value) && py::hasattr(type, "__members__")) {
+        const py::dict members = type.attr("__members__");
+        const std::string s = py::str(value);
+        if (!members.contains(s)) {
+          std::string allowed;
+          for (const auto& mem : members)
+            allowed += (allowed.empty() ? "'" : ", '") + std::string(py::str(mem.first)) + "'";
+          const std::string field = name + "." + key;
+          throw soaring::invalid_argument(
+              field, "soaring: invalid " + field + " = " + s + " (allowed: " + allowed + ")");
+        }
+        value = members[s.c_str()];
+      }
+      o.attr(key.c_str()) = value;
     }
   };
   cls.def(py::init([set, validate](const py::kwargs& kw) {

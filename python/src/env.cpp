@@ -12,6 +12,11 @@
 // sample of the current instant is taken when the observation is built
 // (sense()), i.e. before the policy decides, with the values the Flight
 // computes for it; the Flight's own call for that instant is then skipped.
+// Rows: a Flight records the row of a decision instant after the decision
+// (bank and c_L as changed by the move); a step ends at the next decision
+// instant, whose row the Flight records before that decision is known, so
+// the environment keeps its own copy of the rows and sets the bank and c_L
+// of that row when the move is applied (as the Flight's record() writes them).
 
 #include "common.hpp"
 #include "flight_rows.hpp"
@@ -126,6 +131,7 @@ class EnvCore final : public AnyEnv {
     const Scales& sc = dynamics_.scales();
     dt_nd_ = sc.time_to_nd(dynamics_.dt());
     decision_steps_ = std::llround(dynamics_.decision_interval() / dynamics_.dt());
+    record_steps_ = std::llround(config_.flight.record_interval / dynamics_.dt());
   }
 
   void reset(std::uint64_t field_seed, const std::vector<std::uint64_t>& gliders) override {
@@ -136,6 +142,7 @@ class EnvCore final : public AnyEnv {
     full_.reset();
     flight_.reset();
     slots_.clear();
+    rows_.clear();
     field_seed_ = field_seed;
     ids_ = gliders;
     wind_ = std::make_unique<FourierWind>(initial_field(field_seed));
@@ -152,6 +159,7 @@ class EnvCore final : public AnyEnv {
       flight_->add(EnvPilot<D>(slot.get()),
                    initial_state(dynamics_, wind_->box_length(), field_seed, id, config_.initial));
       slots_.push_back(std::move(slot));
+      rows_.emplace_back();
     }
     t0_ = wind_->time();
     full_step_ = -1;
@@ -170,7 +178,22 @@ class EnvCore final : public AnyEnv {
                     " is not a move code of the dynamics");
       slots_[g]->move = dynamics_.hold(flight_->state(g), moves[g]);
     }
+    // The row of this instant (recorded at the end of the last step) with
+    // the controls after the move, as Flight::record() writes them.
+    if (flight_->steps() > 0 && flight_->steps() % record_steps_ == 0)
+      for (std::size_t g = 0; g < slots_.size(); ++g) {
+        State s = flight_->state(g);
+        dynamics_.apply(s, slots_[g]->move);
+        FlightRow& row = rows_[g].back();
+        row.bank = dynamics_.bank(s) * 180.0 / std::numbers::pi;
+        row.lift = dynamics_.lift_coefficient(s);
+      }
     flight_->run(dynamics_.decision_interval());
+    for (std::size_t g = 0; g < slots_.size(); ++g) {
+      const auto rows = flight_->track(g);
+      rows_[g].insert(rows_[g].end(), rows.begin() + static_cast<std::ptrdiff_t>(rows_[g].size()),
+                      rows.end());
+    }
     sense();
   }
 
@@ -289,7 +312,7 @@ class EnvCore final : public AnyEnv {
   }
   [[nodiscard]] std::span<const FlightRow> track(std::size_t g) const override {
     require_started();
-    return flight_->track(g);
+    return rows_.at(g);
   }
   [[nodiscard]] py::object state(std::size_t g) const override {
     require_started();
@@ -353,13 +376,14 @@ class EnvCore final : public AnyEnv {
   D dynamics_;
   EnvConfig config_;
   double dt_nd_ = 0.05, t0_ = 0.0;
-  std::int64_t decision_steps_ = 10;
+  std::int64_t decision_steps_ = 10, record_steps_ = 10;
   std::optional<PartialKernel> table_;
   std::map<std::uint64_t, FourierWind> cache_;
   std::uint64_t field_seed_ = 0;
   std::vector<std::uint64_t> ids_;
   std::unique_ptr<FourierWind> wind_;
   std::vector<std::unique_ptr<EnvSlot>> slots_;
+  std::vector<std::vector<FlightRow>> rows_;  // the Flight's rows, decision rows completed
   std::unique_ptr<EnvFlight> flight_;
   std::unique_ptr<FullPredictor> full_;
   std::int64_t full_step_ = -1;

@@ -5,6 +5,10 @@
 
 #include <sstream>
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 namespace soaring::python {
 
 std::string shape_text(const py::array& a) {
@@ -136,6 +140,24 @@ PYBIND11_MODULE(_soaring, m) {
 #else
   m.attr("openmp") = false;
 #endif
+  m.def(
+      "set_num_threads",
+      [](int n) {
+        if (n < 1) value_error("set_num_threads n: expected an integer >= 1, got " + std::to_string(n));
+#if defined(_OPENMP)
+        omp_set_num_threads(n);
+#endif
+      },
+      py::arg("n"),
+      "OpenMP threads of later calls from this thread (as OMP_NUM_THREADS); results do not "
+      "depend on it.");
+  m.def("get_max_threads", [] {
+#if defined(_OPENMP)
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+  });
 
   // Parameter types first: later parts use them as default arguments.
   register_wind(m);
