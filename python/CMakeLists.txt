@@ -72,6 +72,13 @@ pybind11_add_module(soaring_python MODULE NO_EXTRAS
   src/flight.cpp
   src/env.cpp)
 target_link_libraries(soaring_python PRIVATE soaring::soaring soaring_dev_flags)
+# The library's thread-local scratch of the mode sum (FourierWind, 176 bytes)
+# through the general-dynamic TLS model of shared objects (__tls_get_addr)
+# made velocities() ~8% slower than in an executable; the initial-exec model
+# is what executables use, and glibc's static TLS surplus for dlopen'ed
+# objects (512 bytes by default) holds it.
+target_compile_options(soaring_python PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ftls-model=initial-exec>)
 set_target_properties(soaring_python PROPERTIES
   OUTPUT_NAME _soaring
   LIBRARY_OUTPUT_DIRECTORY "${SOARING_PYTHON_PACKAGE_DIR}"

@@ -71,32 +71,41 @@ class GreedyPolicy:
         return np.argmax(self.q[s] + prefer_hold, axis=1)
 
 
-def train(env, episodes, rng, alpha=0.1, gamma=0.9, eps_start=0.3, eps_end=0.02, t0=20.0):
+def train(env, episodes, rng, alpha=0.05, gamma=0.98, eps_start=0.3, eps_end=0.02, t0=20.0,
+          validate=None, every=10):
     """Q-learning with epsilon-greedy exploration; all gliders of a field
-    update one shared table. Returns Q and the learning curve (per episode
-    the mean climb rate over [t0, end] of the exploring gliders)."""
+    update one shared table. The first episode flies at random and sets the
+    initial values to its mean reward / (1 - gamma) (no optimism for actions
+    never tried). Returns Q, the training curve (per episode the mean climb
+    rate over [t0, end] of the exploring gliders) and the validation curve
+    (episode, greedy climb rate) from `validate(q)` every `every` episodes."""
     features = Features(env)
     q = np.zeros((STATES, env.single_action_space.n))
-    curve = []
+    curve, checks = [], []
     g = env.num_gliders
     for e in range(episodes):
-        eps = eps_start + (eps_end - eps_start) * e / max(1, episodes - 1)
+        eps = 1.0 if e == 0 else eps_start + (eps_end - eps_start) * (e - 1) / max(1, episodes - 2)
         obs, _ = env.reset(seed=int(rng.integers(2**31)))
         s = features(obs)
+        rewards = []
         done = False
         while not done:
             greedy = np.argmax(q[s], axis=1)
             explore = rng.random(g) < eps
             a = np.where(explore, rng.integers(0, q.shape[1], g), greedy)
             obs, r, _, truncated, _ = env.step(a)
+            rewards.append(r)
             s2 = features(obs)
             target = r + gamma * q[s2].max(axis=1)  # truncation is not termination: bootstrap
             np.add.at(q, (s, a), alpha * (target - q[s, a]))
             s = s2
             done = bool(np.all(truncated))
-        climbs = [env.climb_rate(t0, env.episode_seconds, i) for i in range(g)]
-        curve.append(float(np.mean(climbs)))
-    return q, np.asarray(curve)
+        if e == 0:
+            q[:] = np.mean(rewards) / (1.0 - gamma)
+        curve.append(float(np.mean([env.climb_rate(t0, env.episode_seconds, i) for i in range(g)])))
+        if validate is not None and ((e + 1) % every == 0 or e + 1 == episodes):
+            checks.append((e + 1, validate(q)))
+    return q, np.asarray(curve), np.asarray(checks)
 
 
 def main(argv=None):
@@ -109,8 +118,10 @@ def main(argv=None):
     ap.add_argument("--n", type=int, default=32, help="Fourier modes per axis")
     ap.add_argument("--tau-c", type=float, default=32.0, help="correlation time [s] (inf: frozen)")
     ap.add_argument("--train-fields", type=int, default=16, help="training fields 0..F-1")
-    ap.add_argument("--test-fields", type=int, default=3, help="held-out fields 1000.. (not trained on)")
-    ap.add_argument("--test-gliders", type=int, default=6, help="gliders per held-out field")
+    ap.add_argument("--val-fields", type=int, default=2, help="validation fields 500.. (greedy policy during training)")
+    ap.add_argument("--val-gliders", type=int, default=6, help="gliders per validation field")
+    ap.add_argument("--test-fields", type=int, default=3, help="held-out test fields 1000..")
+    ap.add_argument("--test-gliders", type=int, default=8, help="gliders per held-out test field")
     ap.add_argument("--playouts", type=int, default=10000, help="MCTS playouts per decision (baselines)")
     ap.add_argument("--memory", type=int, default=40, help="partial-information GP memory M (samples)")
     ap.add_argument("--seed", type=int, default=1, help="study seed of the fields; training RNG")
@@ -121,6 +132,7 @@ def main(argv=None):
     if o.quick:
         o.episodes, o.gliders, o.seconds, o.t0, o.n = 4, 3, 10.0, 2.0, 8
         o.train_fields, o.test_fields, o.test_gliders, o.playouts, o.memory = 2, 1, 2, 50, 10
+        o.val_fields, o.val_gliders = 1, 2
     soaring.set_num_threads(1)  # small batches: forking costs more than it saves
 
     wind = soaring.WindParams(n=o.n, tau_c=o.tau_c)
@@ -129,7 +141,17 @@ def main(argv=None):
     rng = np.random.default_rng(o.seed)
     started = time.perf_counter()
     train_env = SoaringVectorEnv(num_gliders=o.gliders, fields=o.train_fields, memory=0, **common)
-    q, curve = train(train_env, o.episodes, rng, t0=o.t0)
+    # Validation: the greedy policy on fields 500.. (neither trained on nor tested).
+    val_fields = list(range(500, 500 + o.val_fields))
+    val_env = SoaringVectorEnv(num_gliders=o.val_gliders, fields=val_fields, memory=0, **common)
+    val_episodes = [(k, list(range(o.val_gliders))) for k in val_fields]
+    feats = Features(val_env)
+
+    def validate(q):
+        return evaluate(val_env, GreedyPolicy(q, feats), val_episodes, o.t0, o.seconds)["climb_mean"]
+
+    q, curve, checks = train(train_env, o.episodes, rng, t0=o.t0, validate=validate,
+                             every=max(1, o.episodes // 12))
     train_seconds = time.perf_counter() - started
     print(f"trained {o.episodes} episodes x {o.gliders} gliders x {o.seconds:g} s in {train_seconds:.0f} s",
           file=sys.stderr)
@@ -169,13 +191,15 @@ def main(argv=None):
     for name, r in results.items():
         print(f"{name:<22} {r['climb_mean']:8.3f} {r['climb_se']:7.3f} {r['energy_gain_mean']:12.3f}")
     late = curve[-max(1, len(curve) // 5):].mean()
-    print(f"training: first episode {curve[0]:.3f} m/s, mean of the last fifth {late:.3f} m/s "
-          f"(epsilon-greedy, window [{o.t0:g}, {o.seconds:g}] s); wall time {total:.0f} s "
-          f"(training {train_seconds:.0f} s) on {cpu}")
+    print(f"training: first (random) episode {curve[0]:.3f} m/s, mean of the last fifth {late:.3f} m/s "
+          f"(epsilon-greedy); validation (greedy, {o.val_fields} fields x {o.val_gliders} gliders): "
+          + ", ".join(f"{int(e)}: {c:.3f}" for e, c in checks))
+    print(f"wall time {total:.0f} s (training and validation {train_seconds:.0f} s) on {cpu}")
 
     if o.json:
         with open(o.json, "w") as f:
-            json.dump({"options": vars(o), "curve": curve.tolist(), "train_seconds": train_seconds,
+            json.dump({"options": vars(o), "curve": curve.tolist(), "validation": checks.tolist(),
+                       "train_seconds": train_seconds,
                        "total_seconds": total, "cpu": cpu,
                        "results": {k: {"climb_mean": v["climb_mean"], "climb_se": v["climb_se"],
                                        "energy_gain_mean": v["energy_gain_mean"]}
@@ -192,10 +216,13 @@ def main(argv=None):
         if len(curve) >= k:
             smooth = np.convolve(curve, np.ones(k) / k, mode="valid")
             ax.plot(ep[k - 1:], smooth, color="k", lw=1.5, label=f"running mean of {k}")
+        if len(checks):
+            ax.plot(checks[:, 0], checks[:, 1], "o-", color="C0", ms=4, lw=1,
+                    label="greedy policy, validation fields")
         colours = {"Q-learning (greedy)": "C0", "random": "C3", "MCTS partial": "C2", "MCTS full": "C1"}
         for name, r in results.items():
             ax.axhline(r["climb_mean"], color=colours.get(name, "C4"), ls="--", lw=1.2,
-                       label=f"held out: {name} {r['climb_mean']:+.2f} m/s")
+                       label=f"test fields: {name} {r['climb_mean']:+.2f} m/s")
         ax.set_xlabel("training episode")
         ax.set_ylabel("climb rate [m/s]")
         ax.set_title(f"Tabular Q-learning, N = {o.n}, tau_c = {o.tau_c:g} s", fontsize=10)
