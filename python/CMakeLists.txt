@@ -129,8 +129,9 @@ endif()
 
 # ---------------------------------------------------------------------------
 # Tests: one ctest per python/tests/test_*.py (pytest, label "python"), with
-# the build tree's package on PYTHONPATH and the C++ oracle's path in
-# SOARING_PY_ORACLE.
+# the build tree's package on PYTHONPATH, the C++ oracle's path in
+# SOARING_PY_ORACLE and one OpenMP thread (the results do not depend on it;
+# test_wind.py runs the oracle on two).
 # ---------------------------------------------------------------------------
 if(SOARING_BUILD_TESTS)
   add_executable(soaring_py_oracle tests/oracle.cpp)
@@ -152,7 +153,7 @@ if(SOARING_BUILD_TESTS)
         LABELS python
         TIMEOUT 300
         ENVIRONMENT
-          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=2")
+          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
     endforeach()
   endif()
 endif()

@@ -71,6 +71,22 @@ class GreedyPolicy:
         return np.argmax(self.q[s] + prefer_hold, axis=1)
 
 
+class ThermalRule:
+    """A hand-written policy in the same state space, for reference: bank
+    towards 40 deg while the sensed w_z > 0, towards level otherwise."""
+
+    def __init__(self, env):
+        self.wz = env.obs_index("s0_wz")
+        self.bank = env.obs_index("bank_deg")
+        self.step = env.dynamics.params.bank_step_deg
+
+    def __call__(self, obs):
+        obs = np.atleast_2d(obs)
+        level = np.rint(obs[:, self.bank] / self.step).astype(int)
+        want = np.where(obs[:, self.wz] > 0.0, BANK_LEVELS // 2, 0)
+        return np.clip(want - level, -1, 1) + 1
+
+
 def train(env, episodes, rng, alpha=0.05, gamma=0.98, eps_start=0.3, eps_end=0.02, t0=20.0,
           validate=None, every=10):
     """Q-learning with epsilon-greedy exploration; all gliders of a field
@@ -152,6 +168,7 @@ def main(argv=None):
 
     q, curve, checks = train(train_env, o.episodes, rng, t0=o.t0, validate=validate,
                              every=max(1, o.episodes // 12))
+    val_random = evaluate(val_env, RandomPolicy(val_env), val_episodes, o.t0, o.seconds)["climb_mean"]
     train_seconds = time.perf_counter() - started
     print(f"trained {o.episodes} episodes x {o.gliders} gliders x {o.seconds:g} s in {train_seconds:.0f} s",
           file=sys.stderr)
@@ -165,6 +182,7 @@ def main(argv=None):
     policies = {
         "Q-learning (greedy)": GreedyPolicy(q, Features(test_env)),
         "random": RandomPolicy(test_env),
+        "rule (circle if w_z > 0)": ThermalRule(test_env),
     }
     if not o.no_mcts:
         soaring.set_num_threads(2)  # the planners run in parallel over gliders
@@ -187,18 +205,19 @@ def main(argv=None):
     window = f"[{o.t0:g}, {o.seconds:g}] s"
     print(f"climb rate over {window} on {o.test_fields} held-out fields x {o.test_gliders} gliders "
           f"(N = {o.n}, tau_c = {o.tau_c:g} s), m/s:")
-    print(f"{'policy':<22} {'climb':>8} {'SE':>7} {'energy gain':>12}")
+    print(f"{'policy':<26} {'climb':>8} {'SE':>7} {'energy gain':>12}")
     for name, r in results.items():
-        print(f"{name:<22} {r['climb_mean']:8.3f} {r['climb_se']:7.3f} {r['energy_gain_mean']:12.3f}")
+        print(f"{name:<26} {r['climb_mean']:8.3f} {r['climb_se']:7.3f} {r['energy_gain_mean']:12.3f}")
     late = curve[-max(1, len(curve) // 5):].mean()
     print(f"training: first (random) episode {curve[0]:.3f} m/s, mean of the last fifth {late:.3f} m/s "
           f"(epsilon-greedy); validation (greedy, {o.val_fields} fields x {o.val_gliders} gliders): "
-          + ", ".join(f"{int(e)}: {c:.3f}" for e, c in checks))
+          + ", ".join(f"{int(e)}: {c:.3f}" for e, c in checks) + f"; random there {val_random:.3f}")
     print(f"wall time {total:.0f} s (training and validation {train_seconds:.0f} s) on {cpu}")
 
     if o.json:
         with open(o.json, "w") as f:
             json.dump({"options": vars(o), "curve": curve.tolist(), "validation": checks.tolist(),
+                       "validation_random": val_random,
                        "train_seconds": train_seconds,
                        "total_seconds": total, "cpu": cpu,
                        "results": {k: {"climb_mean": v["climb_mean"], "climb_se": v["climb_se"],
@@ -209,24 +228,30 @@ def main(argv=None):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=110)
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(9.0, 3.8), dpi=100,
+                                     gridspec_kw={"width_ratios": [1.6, 1.0]})
         ep = np.arange(1, len(curve) + 1)
-        ax.plot(ep, curve, color="0.75", lw=0.8, label="training episode (epsilon-greedy)")
+        ax.plot(ep, curve, color="0.8", lw=0.8, label="training fields, epsilon-greedy")
         k = max(1, len(curve) // 10)
         if len(curve) >= k:
             smooth = np.convolve(curve, np.ones(k) / k, mode="valid")
-            ax.plot(ep[k - 1:], smooth, color="k", lw=1.5, label=f"running mean of {k}")
+            ax.plot(ep[k - 1:], smooth, color="0.3", lw=1.5, label=f"the same, running mean of {k}")
         if len(checks):
             ax.plot(checks[:, 0], checks[:, 1], "o-", color="C0", ms=4, lw=1,
-                    label="greedy policy, validation fields")
-        colours = {"Q-learning (greedy)": "C0", "random": "C3", "MCTS partial": "C2", "MCTS full": "C1"}
-        for name, r in results.items():
-            ax.axhline(r["climb_mean"], color=colours.get(name, "C4"), ls="--", lw=1.2,
-                       label=f"test fields: {name} {r['climb_mean']:+.2f} m/s")
+                    label="validation fields, greedy policy")
+        ax.axhline(val_random, color="C3", ls="--", lw=1.2, label="validation fields, random glider")
         ax.set_xlabel("training episode")
-        ax.set_ylabel("climb rate [m/s]")
+        ax.set_ylabel(f"climb rate over [{o.t0:g}, {o.seconds:g}] s [m/s]")
         ax.set_title(f"Tabular Q-learning, N = {o.n}, tau_c = {o.tau_c:g} s", fontsize=10)
         ax.legend(fontsize=7, loc="lower right")
+        names = list(results)
+        colours = ["C0", "C3", "C4", "C2", "C1"]
+        bx.bar(range(len(names)), [results[n]["climb_mean"] for n in names],
+               yerr=[results[n]["climb_se"] for n in names], color=colours[:len(names)], capsize=3)
+        bx.axhline(0.0, color="k", lw=0.6)
+        bx.set_xticks(range(len(names)))
+        bx.set_xticklabels([n.replace(" (", "\n(").replace("MCTS ", "MCTS\n") for n in names], fontsize=7)
+        bx.set_title(f"test fields: {o.test_fields} x {o.test_gliders} gliders (+- SE)", fontsize=10)
         fig.tight_layout()
         os.makedirs(os.path.dirname(os.path.abspath(o.png)), exist_ok=True)
         fig.savefig(o.png)

@@ -1,0 +1,40 @@
+"""Smoke tests of the Python examples: the learning example in its --quick
+mode (a few seconds) and the field-slice example of docs/python.md."""
+
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+SOURCE = os.environ.get("SOARING_SOURCE_DIR")
+
+
+def need_source():
+    if not SOURCE or not os.path.isdir(SOURCE):
+        pytest.skip("SOARING_SOURCE_DIR is not set (run the tests through ctest)")
+    return SOURCE
+
+
+def test_tabular_q_quick(tmp_path):
+    src = need_source()
+    png, js = tmp_path / "q.png", tmp_path / "q.json"
+    out = subprocess.run(
+        [sys.executable, os.path.join(src, "examples", "python", "tabular_q.py"), "--quick",
+         "--png", str(png), "--json", str(js)],
+        capture_output=True, text=True, check=True, env=dict(os.environ, MPLBACKEND="Agg"), timeout=120)
+    for name in ("Q-learning (greedy)", "random", "MCTS partial", "MCTS full"):
+        assert re.search(rf"^{re.escape(name)}\s+-?\d+\.\d+", out.stdout, re.M), out.stdout
+    assert png.stat().st_size > 1000 and js.stat().st_size > 100
+
+
+def test_field_slice_example_of_the_docs(tmp_path):
+    src = need_source()
+    pytest.importorskip("matplotlib")
+    text = open(os.path.join(src, "docs", "python.md")).read()
+    block = text.split("## A field slice in five lines", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    assert len(block.strip().splitlines()) == 5
+    code = "import matplotlib\nmatplotlib.use('Agg')\n" + block
+    subprocess.run([sys.executable, "-c", code], cwd=tmp_path, check=True, timeout=120)
+    assert (tmp_path / "slice.png").stat().st_size > 1000
