@@ -6,6 +6,7 @@
 #include "flight_rows.hpp"
 
 #include <map>
+#include <type_traits>
 #include <memory>
 #include <utility>
 
@@ -90,7 +91,14 @@ class FlightImpl final : public AnyFlight {
   std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
                   std::uint64_t glider, const MctsParams& planner, int memory,
                   const py::object& kernel) override {
-    const auto s = start.cast<typename D::State>();
+    typename D::State s;
+    try {
+      s = start.cast<typename D::State>();
+    } catch (const py::cast_error&) {
+      value_error(std::string("Flight.add start: expected a ") +
+                  (std::is_same_v<D, Sailplane> ? "SailplaneState" : "GliderState") +
+                  " of the flight's dynamics");
+    }
     planner.validate();
     std::size_t index = 0;
     if (kind == "random") {
@@ -178,6 +186,7 @@ void register_flight(py::module_& m) {
                        "flight advances the wind it flies in. Rows (tracks) are SI.")
       .def(py::init([](const py::object& wind, const py::object& dynamics,
                        const FlightParams& params) {
+             if (!py::isinstance<FourierWind>(wind)) value_error("Flight wind: expected a FourierWind");
              auto& w = wind.cast<FourierWind&>();
              PyFlight f;
              f.wind = wind;

@@ -98,6 +98,12 @@ def test_dynamics_parameter_errors():
         f.add("random", nan_state, 1, 0)
     with pytest.raises(ValueError, match="kind"):
         f.add("clever", soaring.initial_state(g, 50.0, 1, 0), 1, 0)
+    with pytest.raises(ValueError, match="Flight.add start: expected a GliderState"):
+        f.add("random", soaring.SailplaneState(), 1, 0)
+    with pytest.raises(ValueError, match="Flight wind: expected a FourierWind"):
+        soaring.Flight(soaring.WindParams(), g)
+    with pytest.raises(ValueError, match="Flight dynamics"):
+        soaring.Flight(soaring.FourierWind(soaring.WindParams(n=8)), "glider")
 
 
 @pytest.mark.parametrize("dynamics,kind", [(0, 0), (0, 1), (0, 2), (1, 2), (1, 0)])
