@@ -8,7 +8,13 @@ import sys
 
 import pytest
 
+import soaring
+
 SOURCE = os.environ.get("SOARING_SOURCE_DIR")
+# The package under test, for the child interpreters (whatever their directory).
+ENV = dict(os.environ, MPLBACKEND="Agg",
+           PYTHONPATH=os.pathsep.join([os.path.dirname(os.path.dirname(os.path.abspath(soaring.__file__))),
+                                       os.environ.get("PYTHONPATH", "")]))
 
 
 def need_source():
@@ -23,7 +29,7 @@ def test_tabular_q_quick(tmp_path):
     out = subprocess.run(
         [sys.executable, os.path.join(src, "examples", "python", "tabular_q.py"), "--quick",
          "--png", str(png), "--json", str(js)],
-        capture_output=True, text=True, check=True, env=dict(os.environ, MPLBACKEND="Agg"), timeout=120)
+        capture_output=True, text=True, check=True, env=ENV, timeout=120)
     for name in ("Q-learning (greedy)", "random", "MCTS partial", "MCTS full"):
         assert re.search(rf"^{re.escape(name)}\s+-?\d+\.\d+", out.stdout, re.M), out.stdout
     assert png.stat().st_size > 1000 and js.stat().st_size > 100
@@ -36,5 +42,5 @@ def test_field_slice_example_of_the_docs(tmp_path):
     block = text.split("## A field slice in five lines", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
     assert len(block.strip().splitlines()) == 5
     code = "import matplotlib\nmatplotlib.use('Agg')\n" + block
-    subprocess.run([sys.executable, "-c", code], cwd=tmp_path, check=True, timeout=120)
+    subprocess.run([sys.executable, "-c", code], cwd=tmp_path, check=True, timeout=120, env=ENV)
     assert (tmp_path / "slice.png").stat().st_size > 1000
