@@ -4,7 +4,7 @@
 // per step), with the study's planners beside it as baselines that read the
 // same state.
 //
-// Equivalence with the study's gliders (tested, python/tests/test_env.cpp):
+// Equivalence with the study's gliders (tested, python/tests/test_env.py):
 // glider g of field seed fs starts at initial_state(dynamics, box, fs, g) and
 // the baselines are keyed by (fs, g) exactly as RandomPilot, FullPilotOf and
 // PartialPilotOf in the study, so flying a baseline's moves through the
@@ -403,7 +403,7 @@ void register_env(py::module_& m) {
   m.def(
       "field_seed",
       [](std::uint64_t seed, std::uint64_t field) {
-        // The study's field seeds (soaring::field_seed of the study driver): a
+        // The study's field seeds (soaring::study::field_seed, apps/study): a
         // fixed Philox mix of (seed, field), so the environment's field k is
         // the study's field k for the same seed.
         const CounterRng rng(seed, RngDomain::user);
