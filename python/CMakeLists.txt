@@ -56,6 +56,12 @@ if(NOT pybind11_FOUND)
     "(Debian: pybind11-dev); the Python module is not built")
   return()
 endif()
+find_package(CLI11 CONFIG)
+if(NOT CLI11_FOUND)
+  message(WARNING "soaring: SOARING_BUILD_PYTHON=ON but CLI11 was not found (Debian: "
+    "libcli11-dev; soaring.study.run is the study program); the Python module is not built")
+  return()
+endif()
 set(SOARING_HAVE_PYTHON ON PARENT_SCOPE)
 message(STATUS "soaring: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}, "
   "NumPy ${_soaring_numpy_version}, pybind11 ${pybind11_VERSION})")
@@ -70,8 +76,18 @@ pybind11_add_module(soaring_python MODULE NO_EXTRAS
   src/kernels.cpp
   src/dynamics.cpp
   src/flight.cpp
-  src/env.cpp)
-target_link_libraries(soaring_python PRIVATE soaring::soaring soaring_dev_flags)
+  src/env.cpp
+  src/study.cpp)
+# The study's library (apps/study) compiled into the module: soaring.study.run
+# is the study program's own code (position-independent here, so not the
+# static library of the programs). -fno-semantic-interposition keeps GCC's
+# inlining, and so the floating-point results, those of the programs.
+include("${PROJECT_SOURCE_DIR}/apps/study/sources.cmake")
+target_sources(soaring_python PRIVATE ${SOARING_STUDY_SOURCES})
+target_include_directories(soaring_python PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+target_link_libraries(soaring_python PRIVATE soaring::soaring CLI11::CLI11 soaring_dev_flags)
+target_compile_options(soaring_python PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 # The library's thread-local scratch of the mode sum (FourierWind, 176 bytes)
 # through the general-dynamic TLS model of shared objects (__tls_get_addr)
 # made velocities() ~8% slower than in an executable; the initial-exec model
@@ -85,7 +101,7 @@ set_target_properties(soaring_python PROPERTIES
   CXX_VISIBILITY_PRESET hidden)
 
 # The pure-Python files, copied next to the extension at build time.
-set(_soaring_python_files __init__.py env.py spaces.py)
+set(_soaring_python_files __init__.py env.py spaces.py study.py)
 set(_soaring_python_copies "")
 foreach(_f IN LISTS _soaring_python_files)
   add_custom_command(
@@ -143,6 +159,10 @@ if(SOARING_BUILD_TESTS)
     message(WARNING "soaring: ${Python3_EXECUTABLE} cannot import pytest (Debian: "
       "python3-pytest); the Python tests are not registered")
   else()
+    set(_soaring_study_program "")
+    if(TARGET study)  # the C++ program soaring.study.run is compared with
+      set(_soaring_study_program "SOARING_STUDY_PROGRAM=$<TARGET_FILE:study>;")
+    endif()
     file(GLOB _soaring_py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py")
     foreach(_test IN LISTS _soaring_py_tests)
       get_filename_component(_name "${_test}" NAME_WE)
@@ -153,7 +173,7 @@ if(SOARING_BUILD_TESTS)
         LABELS python
         TIMEOUT 300
         ENVIRONMENT
-          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};${_soaring_study_program}PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
     endforeach()
   endif()
 endif()

@@ -12,10 +12,10 @@
 # the programs with SOARING_BUILD_EXAMPLES (they need CLI11), and their
 # program-level tests (label "study") with SOARING_BUILD_TESTS as well.
 
-add_library(soaring_study STATIC
-  src/config.cpp src/files.cpp src/kinds.cpp src/run.cpp src/summary.cpp src/tasks.cpp)
+include("${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake")
+add_library(soaring_study STATIC ${SOARING_STUDY_SOURCES})
 add_library(soaring::study ALIAS soaring_study)
-target_include_directories(soaring_study PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_include_directories(soaring_study PUBLIC "${SOARING_STUDY_INCLUDE_DIR}")
 target_link_libraries(soaring_study PUBLIC soaring::soaring PRIVATE soaring_dev_flags)
 
 if(SOARING_BUILD_TESTS)

@@ -66,10 +66,12 @@ if _gym is not None:  # pragma: no cover
     _EnvBase = _gym.Env
     _Discrete = _gym.spaces.Discrete
     _Box = _gym.spaces.Box
+    _MultiDiscrete = _gym.spaces.MultiDiscrete
 else:
     _EnvBase = object
     _Discrete = _spaces.Discrete
     _Box = _spaces.Box
+    _MultiDiscrete = _spaces.MultiDiscrete
 
 __all__ = [
     "SoaringEnv",
@@ -311,7 +313,8 @@ class SoaringVectorEnv(_Core):
     (G,), truncated (G,), info``; all gliders end their episode together
     (call reset() after it). ``single_action_space`` and
     ``single_observation_space`` are one glider's, ``action_space`` and
-    ``observation_space`` the batch's (for the Glider: actions in 0..2).
+    ``observation_space`` the batch's (``MultiDiscrete``: for the Glider,
+    every entry in 0..2, as gymnasium's vector environments batch Discrete).
     Other keyword arguments as SoaringEnv.
     """
 
@@ -320,7 +323,7 @@ class SoaringVectorEnv(_Core):
         n = len(self.observation_names)
         self.single_action_space = _Discrete(self._moves)
         self.single_observation_space = _Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
-        self.action_space = _Box(0, self._moves - 1, shape=(self.num_gliders,), dtype=np.int64)
+        self.action_space = _MultiDiscrete(np.full(self.num_gliders, self._moves, dtype=np.int64))
         self.observation_space = _Box(-np.inf, np.inf, shape=(self.num_gliders, n), dtype=np.float32)
 
     @property

@@ -1,7 +1,7 @@
-"""Minimal Gymnasium-compatible spaces (``Discrete``, ``Box``), used by
+"""Minimal Gymnasium-compatible spaces (``Discrete``, ``MultiDiscrete``, ``Box``), used by
 ``soaring.env`` when gymnasium is not installed (Debian does not ship it).
 They follow gymnasium's attributes and methods: ``shape``, ``dtype``,
-``n``/``start``, ``low``/``high``, ``sample()``, ``contains(x)``,
+``n``/``start``, ``nvec``, ``low``/``high``, ``sample()``, ``contains(x)``,
 ``seed(seed)``, ``np_random``."""
 
 import numpy as np
@@ -66,6 +66,36 @@ class Discrete(Space):
 
     def __eq__(self, other):
         return isinstance(other, Discrete) and self.n == other.n and self.start == other.start
+
+
+class MultiDiscrete(Space):
+    """Arrays x of shape nvec.shape with 0 <= x[i] < nvec[i] (int64): one
+    discrete action per glider of a batch."""
+
+    def __init__(self, nvec, dtype=np.int64, seed=None):
+        self.nvec = np.asarray(nvec, dtype=np.int64)
+        if self.nvec.ndim == 0 or self.nvec.size == 0 or np.any(self.nvec <= 0):
+            raise ValueError(f"MultiDiscrete nvec: expected a non-empty array of positive "
+                             f"integers, got {nvec!r}")
+        super().__init__(self.nvec.shape, dtype, seed)
+
+    def sample(self, mask=None):
+        if mask is not None:
+            raise ValueError("MultiDiscrete.sample: masks are not supported")
+        return self.np_random.integers(self.nvec).astype(self.dtype)
+
+    def contains(self, x):
+        if isinstance(x, (list, tuple)):
+            x = np.asarray(x)
+        if not isinstance(x, np.ndarray) or not np.issubdtype(x.dtype, np.integer):
+            return False
+        return bool(x.shape == self.shape and np.all(x >= 0) and np.all(x < self.nvec))
+
+    def __repr__(self):
+        return f"MultiDiscrete({self.nvec.tolist()})"
+
+    def __eq__(self, other):
+        return isinstance(other, MultiDiscrete) and np.array_equal(self.nvec, other.nvec)
 
 
 class Box(Space):

@@ -65,6 +65,7 @@ void register_kernels(py::module_& m);
 void register_dynamics(py::module_& m);
 void register_flight(py::module_& m);
 void register_env(py::module_& m);
+void register_study(py::module_& m);
 
 }  // namespace soaring::python
 

@@ -400,17 +400,6 @@ struct PyEnvCore {
 }  // namespace
 
 void register_env(py::module_& m) {
-  m.def(
-      "field_seed",
-      [](std::uint64_t seed, std::uint64_t field) {
-        // The study's field seeds (soaring::study::field_seed, apps/study): a
-        // fixed Philox mix of (seed, field), so the environment's field k is
-        // the study's field k for the same seed.
-        const CounterRng rng(seed, RngDomain::user);
-        return rng.bits(field, 0x5354554459464c44ULL /* "STUDYFLD" */)[0];
-      },
-      py::arg("seed"), py::arg("field"), "The wind seed of field `field` of a study seeded `seed`.");
-
   py::class_<PyEnvCore>(m, "EnvCore",
                         "The C++ core of soaring.env.SoaringEnv: gliders of one field flown "
                         "one decision interval per step, with the study's planners as "

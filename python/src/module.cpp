@@ -165,4 +165,5 @@ PYBIND11_MODULE(_soaring, m) {
   register_kernels(m);
   register_flight(m);
   register_env(m);
+  register_study(m);
 }

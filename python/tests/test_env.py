@@ -5,6 +5,9 @@ reward is the energy change), and the baselines against the study's gliders
 bit for bit against the C++ API in test_dynamics.py)."""
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -145,6 +148,15 @@ def test_vector_env_equals_single_gliders():
     venv = SoaringVectorEnv(num_gliders=3, wind=WIND, episode_seconds=3.0, fields=2, planner=PLANNER,
                             memory=10, history=4)
     assert venv.single_action_space.n == 3 and venv.num_envs == 3
+    # The batch's action space: one Discrete(3) per glider, as gymnasium batches it.
+    assert np.array_equal(venv.action_space.nvec, [3, 3, 3]) and venv.action_space.shape == (3,)
+    venv.action_space.seed(4)
+    samples = np.array([venv.action_space.sample() for _ in range(300)])
+    assert samples.dtype == np.int64 and set(np.unique(samples)) == {0, 1, 2}
+    assert all(venv.action_space.contains(a) for a in samples)
+    assert not venv.action_space.contains(np.array([0, 3, 1]))
+    assert not venv.action_space.contains(np.array([0, 1]))
+    assert not venv.action_space.contains(np.array([0.0, 1.0, 2.0]))
     obs, info = venv.reset(options={"field": 1, "gliders": [0, 2, 5]})
     assert obs.shape == (3, len(venv.observation_names)) and obs.dtype == np.float32
     actions = np.array([[0, 1, 2], [2, 2, 0], [1, 1, 1], [0, 0, 0], [2, 1, 0], [1, 0, 2]])
@@ -196,3 +208,39 @@ def test_configuration_errors():
         MctsPolicy(env, "partial")(None)
     with pytest.raises(RuntimeError, match="reset"):
         small_env().step(0)
+
+
+GYMNASIUM_STUB = """
+# A stand-in for gymnasium (Debian does not ship it): what soaring.env uses.
+registered = {}
+class Env:
+    pass
+def register(id, entry_point, **kwargs):
+    if id in registered:
+        raise RuntimeError("already registered")
+    registered[id] = entry_point
+class _Spaces:
+    pass
+spaces = _Spaces()
+from soaring import spaces as _s
+spaces.Discrete, spaces.Box, spaces.MultiDiscrete = _s.Discrete, _s.Box, _s.MultiDiscrete
+"""
+
+
+def test_registered_with_gymnasium_when_importable(tmp_path):
+    # In a child interpreter with a gymnasium stand-in first on the path:
+    # SoaringEnv derives from gymnasium.Env and soaring/Soaring-v0 names it.
+    (tmp_path / "gymnasium.py").write_text(GYMNASIUM_STUB)
+    check = (
+        "import importlib, gymnasium, soaring.env as e\n"
+        "assert issubclass(e.SoaringEnv, gymnasium.Env)\n"
+        "ep = gymnasium.registered['soaring/Soaring-v0']\n"
+        "module, name = ep.split(':')\n"
+        "assert getattr(importlib.import_module(module), name) is e.SoaringEnv\n"
+        "importlib.reload(e)  # registering twice is not an error\n"
+        "print('ok')\n")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(tmp_path), env.get("PYTHONPATH", "")])
+    out = subprocess.run([sys.executable, "-c", check], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"

@@ -23,7 +23,12 @@
 // calls it, and so can a program that registers glider kinds of its own
 // first (soaring/study/kinds.hpp; docs/reproducing.md#adding-a-glider-kind).
 // MPI is used when the including translation unit defines SOARING_HAVE_MPI
-// (the study_mpi target).
+// (the study_mpi target). With `messages` given, the program's messages
+// (configuration errors, a failed task; not the progress lines and tables)
+// are appended to it, one line each, instead of going to stderr: the Python
+// binding (soaring.study.run) raises them as its exceptions; the tables are
+// then not printed (they are in <out>/tables.md), and a failed task returns
+// exit code 1 instead of ending the process.
 
 #include <CLI/CLI.hpp>
 #include <soaring/study/ranks.hpp>
@@ -78,7 +83,7 @@ inline std::string clock_text(double seconds) {
 // The study program: parses the command line and the config file, runs the
 // tasks still to run (under MPI: spread over the ranks), writes the summary.
 // Returns the exit code.
-inline int cli(int argc, char** argv) {
+inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   using namespace cli_detail;
   Ranks ranks(argc, argv);
 
@@ -211,7 +216,11 @@ inline int cli(int argc, char** argv) {
     o->type_name("INT");
 
   const auto say = [&](const std::string& text) {
-    if (ranks.root())
+    if (!ranks.root())
+      return;
+    if (messages != nullptr)
+      messages->append(text).push_back('\n');
+    else
       std::fprintf(stderr, "study: %s\n", text.c_str());
   };
   // A config file is checked as text first: CLI11 would take a key given
@@ -414,8 +423,13 @@ inline int cli(int argc, char** argv) {
         write_task(config, r);
         append_run_log(config, task, ranks.rank(), r.seconds);
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "study: task %s failed on rank %d: %s\n", task.id().c_str(),
-                     ranks.rank(), e.what());
+        const std::string what = "task " + task.id() + " failed on rank " +
+                                 std::to_string(ranks.rank()) + ": " + e.what();
+        if (messages != nullptr && ranks.size() == 1) {
+          messages->append(what).push_back('\n');
+          return exit_failure;
+        }
+        std::fprintf(stderr, "study: %s\n", what.c_str());
         ranks.abort(exit_failure);
       }
       ++ran;
@@ -441,6 +455,8 @@ inline int cli(int argc, char** argv) {
     return 0;
   try {
     const std::string tables = write_results(config);
+    if (messages != nullptr)
+      return 0;  // the caller reads tables.md
     std::fputs(tables.c_str(), stdout);
     std::fflush(stdout);
     say("wrote " + (config.out / "summary.csv").string() +

@@ -1,0 +1,43 @@
+// The study driver from Python (soaring.study.run, docs/python.md): the C++
+// program soaring::study::cli itself, called with an argument list, so a run
+// from Python writes the same files as the `study` program, and the study's
+// field seeds.
+
+#include "common.hpp"
+
+#include <soaring/study/cli.hpp>
+
+namespace soaring::python {
+
+void register_study(py::module_& m) {
+  m.def(
+      "field_seed",
+      [](std::uint64_t seed, std::uint64_t field) { return soaring::study::field_seed(seed, field); },
+      py::arg("seed"), py::arg("field"),
+      "The wind seed of field `field` of a study seeded `seed` (the study program's).");
+
+  m.def(
+      "study_cli",
+      [](const std::vector<std::string>& args) {
+        std::vector<std::string> argv_text;
+        argv_text.reserve(args.size() + 1);
+        argv_text.emplace_back("study");
+        argv_text.insert(argv_text.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        argv.reserve(argv_text.size() + 1);
+        for (std::string& a : argv_text) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        std::string messages;
+        int code = 0;
+        {
+          py::gil_scoped_release release;
+          code = soaring::study::cli(static_cast<int>(argv_text.size()), argv.data(), &messages);
+        }
+        return py::make_tuple(code, messages);
+      },
+      py::arg("args"),
+      "Runs the study program with these arguments (without the program name); returns "
+      "(exit code, messages). soaring.study.run is the interface.");
+}
+
+}  // namespace soaring::python
