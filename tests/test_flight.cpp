@@ -125,11 +125,14 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
 #if defined(_OPENMP)
   const int saved = omp_get_max_threads();
   // Partial-information, full-information and random gliders in one field,
-  // with the default planner and with its approximations (segment map, wind
-  // grid, batched playouts): each planner's tables and grids are its own,
+  // with the default planner, with its approximations (segment map, wind
+  // grid, batched playouts) and with the proportional tree policies
+  // (sequential, and FLT_MIN's with 8 playouts in flight, whose draws are
+  // keyed by playout and tree level): each planner's tables and grids are its own,
   // the full-information predictor is shared. 4 and 8 threads oversubscribe
   // a 2-core machine, which only changes the interleaving.
-  const auto fly = [](int threads, bool fast) {
+  const auto fly = [](int threads, int variant) {
+    const bool fast = variant == 1;
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
     const Glider glider;
@@ -141,7 +144,9 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     mp.playouts = 300;
     mp.segment_map = fast;
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
-    mp.batch = fast ? 8 : 1;
+    mp.batch = fast || variant == 3 ? 8 : 1;
+    if (variant == 2) mp.tree_policy = TreePolicy::proportional;
+    if (variant == 3) mp.tree_policy = TreePolicy::proportional_flt_min;
     FullPredictor full(wind, full_information_params(glider, mp));
     Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>, FullPilot> flight(wind, glider);
     flight.on_decision([&full](const FourierWind& f) { full.update(f); });
@@ -157,12 +162,20 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
       for (const FlightRow& r : flight.track(i)) all.push_back(r);
     return all;
   };
-  for (const bool fast : {false, true}) {
-    CAPTURE(fast);
-    const auto one = fly(1, fast);
+  std::vector<FlightRow> uct;
+  for (const int variant : {0, 1, 2, 3}) {
+    CAPTURE(variant);
+    const auto one = fly(1, variant);
+    if (variant == 0) uct = one;
+    if (variant >= 2) {  // the tree policy is in use: other bank choices
+      REQUIRE(one.size() == uct.size());
+      bool differs = false;
+      for (std::size_t k = 0; k < one.size(); ++k) differs = differs || one[k].bank != uct[k].bank;
+      CHECK(differs);
+    }
     for (const int threads : {2, 4, 8}) {
       CAPTURE(threads);
-      const auto other = fly(threads, fast);
+      const auto other = fly(threads, variant);
       REQUIRE(one.size() == other.size());
       bool same = true;
       for (std::size_t k = 0; k < one.size(); ++k)

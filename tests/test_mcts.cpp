@@ -133,6 +133,9 @@ TEST_CASE("bad planner parameters are rejected with the parameter's name") {
   p.segment_steps = 0;
   CHECK(thrown_parameter(p) == "MctsParams.segment_steps");
   p = {};
+  p.tree_policy = static_cast<TreePolicy>(7);
+  CHECK(thrown_parameter(p) == "MctsParams.tree_policy");
+  p = {};
   CHECK(thrown_parameter(p).empty());
   // The constructor validates too.
   MctsParams bad;

@@ -274,6 +274,12 @@ TEST_CASE("MctsParams and the planner's grids reject bad values by name") {
                                  {MctsChoice::best_mean, MctsChoice::most_visited},
                                  {static_cast<MctsChoice>(2), static_cast<MctsChoice>(99),
                                   static_cast<MctsChoice>(-1)});
+  member<MctsParams, TreePolicy>(cases, {}, mcts, "MctsParams.tree_policy",
+                                 [](MctsParams& p, TreePolicy v) { p.tree_policy = v; },
+                                 {TreePolicy::uct, TreePolicy::proportional,
+                                  TreePolicy::proportional_flt_min},
+                                 {static_cast<TreePolicy>(3), static_cast<TreePolicy>(99),
+                                  static_cast<TreePolicy>(-1)});
   member<MctsParams, WindSampling>(cases, {}, mcts, "MctsParams.wind_sampling",
                                    [](MctsParams& p, WindSampling v) { p.wind_sampling = v; },
                                    {WindSampling::segment_midpoint, WindSampling::per_stage},

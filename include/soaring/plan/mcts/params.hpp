@@ -1,7 +1,7 @@
 #pragma once
 // The options and results of the Mcts planner (docs/planning.md): MctsChoice,
-// WindSampling, MctsParams, the tree node MctsNode and the MctsDecision a
-// decision returns.
+// TreePolicy, WindSampling, MctsParams, the tree node MctsNode and the
+// MctsDecision a decision returns.
 
 #include <array>
 #include <cmath>
@@ -16,6 +16,13 @@
 namespace soaring {
 
 enum class MctsChoice { best_mean, most_visited };
+// How a playout picks among a node's children once all have been visited
+// (plan/mcts/selection.hpp, docs/planning.md#tree-policies).
+enum class TreePolicy {
+  uct,                  // the largest V + 2 C sqrt(2 ln N_parent / N_child) (the default)
+  proportional,         // drawn with weight (V - V_min) / (V_max - V_min) + 1 / sqrt(N)
+  proportional_flt_min  // drawn with weight max(0, V / max(FLT_MIN, V_max)) + 1 / sqrt(N)
+};
 enum class WindSampling {
   segment_midpoint,  // one predicted wind per segment, held (fast; the default)
   per_stage          // the predictor at every RK4 stage (reference)
@@ -27,6 +34,10 @@ struct MctsParams {
   int playouts = 10000;       // per decision
   double exploration = 0.5;   // C of the UCT bonus, >= 0
   MctsChoice choice = MctsChoice::best_mean;
+  // The selection rule below the root and at it. The proportional rules
+  // draw a child at random (keyed like the completions, so as reproducible)
+  // and ignore `exploration`; every rule tries unvisited children first.
+  TreePolicy tree_policy = TreePolicy::uct;
   bool reuse_subtree = false;
   int segment_steps = 1;      // RK4 steps per planned segment
   WindSampling wind_sampling = WindSampling::segment_midpoint;
@@ -66,6 +77,11 @@ struct MctsParams {
     detail::require(choice == MctsChoice::best_mean || choice == MctsChoice::most_visited,
                     "MctsParams.choice", static_cast<int>(choice),
                     "MctsChoice::best_mean or MctsChoice::most_visited");
+    detail::require(tree_policy == TreePolicy::uct || tree_policy == TreePolicy::proportional ||
+                        tree_policy == TreePolicy::proportional_flt_min,
+                    "MctsParams.tree_policy", static_cast<int>(tree_policy),
+                    "TreePolicy::uct, TreePolicy::proportional or "
+                    "TreePolicy::proportional_flt_min");
     detail::require(wind_sampling == WindSampling::segment_midpoint ||
                         wind_sampling == WindSampling::per_stage,
                     "MctsParams.wind_sampling", static_cast<int>(wind_sampling),

@@ -7,9 +7,11 @@
 // stay inside), each node one planned segment of one decision interval. A
 // playout descends from the root by UCT,
 //   U(A, a) = V(A + a) + 2 C sqrt(2 ln(sum_b N(A, b)) / N(A, a)),
+// or by a proportional draw (MctsParams::tree_policy, mcts/selection.hpp),
 // creates one new node (children are tried in the order of Dynamics::moves,
-// -1, 0, +1 for the Glider, before UCT chooses among them), completes the path to depth d with uniformly random
-// allowed moves, and is scored by the predicted energy gain
+// -1, 0, +1 for the Glider, before the policy chooses among them),
+// completes the path to depth d with uniformly random allowed moves, and
+// is scored by the predicted energy gain
 // eps(end) - eps(start) (Dynamics::energy). The score is backed up as a
 // running mean into every node on the path. The move taken is the root child
 // with the highest mean (MctsChoice::best_mean, the default) or the most visits.
@@ -27,9 +29,10 @@
 // Storage: nodes live in one vector reused across decisions (no allocation
 // per playout once it has grown to the tree size); each node caches its end
 // state and end energy, so a playout integrates only the segments below the
-// tree. Random moves are keyed by (seed, glider, decision, playout): the
-// same decision on any thread count, and independent of which thread runs
-// which glider.
+// tree. Random moves are keyed by (seed, glider, decision, playout), the
+// proportional tree policies' draws by (seed, glider, decision, playout,
+// tree level) in a domain of their own: the same decision on any thread
+// count, and independent of which thread runs which glider.
 //
 // Subtree reuse (MctsParams::reuse_subtree): after a decision, the chosen
 // child's subtree becomes the next tree. Its visit counts and values are
@@ -54,6 +57,7 @@
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/dynamics/rk4.hpp"
 #include "soaring/plan/mcts/params.hpp"
+#include "soaring/plan/mcts/selection.hpp"
 #include "soaring/plan/segment_map.hpp"
 #include "soaring/plan/wind_grid.hpp"
 #include "soaring/predict/concepts.hpp"
@@ -88,17 +92,10 @@ class Mcts {
       : dynamics_(dynamics),
         params_((params.validate(), params)),
         rng_(seed, RngDomain::planner),
-        glider_(glider) {
+        draw_rng_(seed, RngDomain::tree_policy),
+        glider_(glider),
+        tables_(params_.playouts) {
     interval_ = dynamics_.scales().time_to_nd(dynamics_.decision_interval());
-    const auto table = static_cast<std::size_t>(params_.playouts) + 2;
-    log_table_.resize(table);
-    inv_sqrt_table_.resize(table);
-    log_table_[0] = 0.0;
-    inv_sqrt_table_[0] = 0.0;  // never used: unvisited children are tried first
-    for (std::size_t n = 1; n < table; ++n) {
-      log_table_[n] = std::sqrt(2.0 * std::log(static_cast<double>(n)));
-      inv_sqrt_table_[n] = 1.0 / std::sqrt(static_cast<double>(n));
-    }
     if constexpr (AirRelativeDynamics<D>)
       if (params_.segment_map) map_.emplace(dynamics_, interval_, params_.map);
     grid_spacing_ = dynamics_.scales().length_to_nd(params_.wind_grid.spacing);
@@ -306,42 +303,25 @@ class Mcts {
     }
   }
 
-  // UCT child of node `index` (all children visited at least once).
-  [[nodiscard]] int select(int index) const noexcept {
-    const Hot* ch = hot_.data() + hot_[static_cast<std::size_t>(index)].first_child;
-    const int count = meta_[static_cast<std::size_t>(index)].child_count;
-    int total = 0;
-    for (int c = 0; c < count; ++c) total += ch[c].visits;
-    const double bonus = 2.0 * params_.exploration * sqrt_2log(total);
-    int best = 0;
-    double best_u = -std::numeric_limits<double>::infinity();
-    for (int c = 0; c < count; ++c) {
-      const double u = ch[c].value + bonus * inv_sqrt(ch[c].visits);
-      if (u > best_u) {
-        best_u = u;
-        best = c;
-      }
-    }
-    return hot_[static_cast<std::size_t>(index)].first_child + best;
-  }
-
-  // sqrt(2 ln n) and 1 / sqrt(n), tabulated for n <= playouts (the counts
-  // of one decision; reused subtrees may exceed it and compute directly).
-  [[nodiscard]] double sqrt_2log(int n) const noexcept {
-    return static_cast<std::size_t>(n) < log_table_.size()
-               ? log_table_[static_cast<std::size_t>(n)]
-               : std::sqrt(2.0 * std::log(static_cast<double>(n)));
-  }
-  [[nodiscard]] double inv_sqrt(int n) const noexcept {
-    return static_cast<std::size_t>(n) < inv_sqrt_table_.size()
-               ? inv_sqrt_table_[static_cast<std::size_t>(n)]
-               : 1.0 / std::sqrt(static_cast<double>(n));
+  // The child of node `index` (all children visited at least once) the
+  // tree policy picks; a proportional draw is keyed by (glider, decision,
+  // playout, the node's depth), one draw per level of a descent.
+  [[nodiscard]] int select(int index, std::uint64_t decision, std::uint64_t p) const noexcept {
+    const auto i = static_cast<std::size_t>(index);
+    const Hot* ch = hot_.data() + hot_[i].first_child;
+    const int count = meta_[i].child_count;
+    if (params_.tree_policy == TreePolicy::uct)
+      return hot_[i].first_child + uct_child(ch, count, params_.exploration, tables_);
+    const double u =
+        detail::u01_closed_open(draw_rng_.bits(glider_, decision, p, meta_[i].depth)[0]);
+    return hot_[i].first_child + proportional_child(params_.tree_policy, ch, count, u);
   }
 
   // Selection and expansion from the root: appends the path's nodes to
   // path_ and returns the leaf (a new node, or a node at depth d). With
   // `virtual_visits` every node on the path counts one visit at once.
-  int descend(bool virtual_visits) {
+  // (decision, p) key the tree policy's draws of playout p.
+  int descend(bool virtual_visits, std::uint64_t decision, std::uint64_t p) {
     int index = 0;
     path_.push_back(0);
     if (virtual_visits) ++hot_[0].visits;
@@ -358,7 +338,7 @@ class Mcts {
           break;
         }
       const bool created = next >= 0;
-      if (!created) next = select(index);
+      if (!created) next = select(index, decision, p);
       // A node's cached state is from this decision unless it came with a
       // reused subtree.
       if (created || (reuse && nodes_[next].stamp != stamp_)) refresh(next);
@@ -419,7 +399,7 @@ class Mcts {
 
   void playout(std::uint64_t decision, std::uint64_t p) {
     path_.clear();
-    const int leaf = descend(false);
+    const int leaf = descend(false, decision, p);
     Lane& l = lanes_[0];
     start_lane(l, leaf, p);
     while (l.k < params_.depth) lane_step(l, decision);
@@ -434,8 +414,9 @@ class Mcts {
     const auto n = static_cast<std::size_t>(count);
     for (std::size_t b = 0; b < n; ++b) {
       path_start_[b] = path_.size();
-      const int leaf = descend(true);
-      start_lane(lanes_[b], leaf, static_cast<std::uint64_t>(p0) + b);
+      const std::uint64_t p = static_cast<std::uint64_t>(p0) + b;
+      const int leaf = descend(true, decision, p);
+      start_lane(lanes_[b], leaf, p);
     }
     path_start_[n] = path_.size();
     // Undo the virtual visits; the backups below count each playout once.
@@ -457,10 +438,10 @@ class Mcts {
 
   D dynamics_;
   MctsParams params_;
-  CounterRng rng_;
+  CounterRng rng_, draw_rng_;  // the completions' moves; the tree policy's draws
   std::uint64_t glider_;
+  UctTables tables_;
   double interval_ = 0.5;
-  std::vector<double> log_table_, inv_sqrt_table_;
   // The search's hot statistics, parallel to nodes_ (small, so that the
   // selection's reads of a node's children stay in cache).
   struct Hot {

@@ -1,0 +1,304 @@
+// The planner's tree policies (MctsParams::tree_policy, plan/mcts/selection.hpp,
+// docs/planning.md#tree-policies): the proportional rules' weights and draws,
+// their determinism, and what they do to a search.
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "soaring/plan/mcts.hpp"
+#include "soaring/predict/known_wind.hpp"
+#include "soaring/predict/no_information.hpp"
+#include "soaring/wind/thermal.hpp"
+
+using namespace soaring;
+
+namespace {
+
+// A child's statistics as the selection rules read them.
+struct Child {
+  double value;
+  int visits;
+};
+
+std::vector<double> weights(TreePolicy policy, const std::vector<Child>& ch) {
+  std::vector<double> w(ch.size());
+  proportional_weights(policy, ch.data(), static_cast<int>(ch.size()), w.data());
+  return w;
+}
+
+// Empirical frequencies of n draws of proportional_child with uniforms from
+// a counter-based stream of its own.
+std::vector<double> frequencies(TreePolicy policy, const std::vector<Child>& ch, int n) {
+  const CounterRng rng(2027, RngDomain::user);
+  std::vector<double> f(ch.size(), 0.0);
+  int outside = 0;
+  for (int i = 0; i < n; ++i) {
+    const int c = proportional_child(policy, ch.data(), static_cast<int>(ch.size()),
+                                     rng.uniform(static_cast<std::uint64_t>(i)));
+    if (c < 0 || c >= static_cast<int>(ch.size())) {
+      ++outside;
+      continue;
+    }
+    f[static_cast<std::size_t>(c)] += 1.0 / n;
+  }
+  CHECK(outside == 0);
+  return f;
+}
+
+std::string name(TreePolicy p) {
+  return p == TreePolicy::proportional ? "proportional" : "proportional_flt_min";
+}
+
+GliderState level_flight(double bank = 0.0) {
+  return GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, bank};
+}
+
+// A Mcts decision with the given policy (and batch), all else default.
+template <class P>
+MctsDecision decide(TreePolicy policy, int batch, int playouts, std::uint64_t seed,
+                    const GliderState& s, const P& predictor) {
+  MctsParams p;
+  p.playouts = playouts;
+  p.batch = batch;
+  p.tree_policy = policy;
+  Mcts<P> m(Glider{}, p, seed, 0);
+  return m.decide(s, predictor, 0.0, 0);
+}
+
+}  // namespace
+
+TEST_CASE("proportional tree policies: the weights w_c and the frequencies of the draws") {
+  // The weights against the formulas written out by hand; then 2 x 10^5
+  // draws per case, each child's frequency within 5 binomial standard
+  // deviations sqrt(p (1 - p) / n) of w_c / sum w (a fixed stream: a 5 sigma
+  // band passes a correct rule for any stream but with probability ~1e-6
+  // per child, and a wrong rule fails it: each case checks that its
+  // expected probabilities differ from the uniform ones and from the other
+  // policy's by more than the band, so the test tells them apart).
+  const double flt_min = static_cast<double>(std::numeric_limits<float>::min());
+  struct Case {
+    std::string what;
+    std::vector<Child> children;
+    std::vector<double> proportional, flt_min;  // the expected weights
+  };
+  const std::vector<Case> cases = {
+      // Mixed signs: range normalisation (V - V_min) / (V_max - V_min) with
+      // V_min = -0.1, V_max = 0.3; the FLT_MIN rule divides by V_max = 0.3
+      // and clamps the negative mean to 0.
+      {"mixed signs",
+       {{0.3, 10}, {-0.1, 40}, {0.2, 5}},
+       {1.0 + 1.0 / std::sqrt(10.0), 0.0 + 1.0 / std::sqrt(40.0), 0.75 + 1.0 / std::sqrt(5.0)},
+       {1.0 + 1.0 / std::sqrt(10.0), 0.0 + 1.0 / std::sqrt(40.0),
+        0.2 / 0.3 + 1.0 / std::sqrt(5.0)}},
+      // All negative (a sinking glider): the FLT_MIN rule's value terms all
+      // clamp to 0, its weights are 1 / sqrt(N_c) = 1, 1/2, 1/10; the range
+      // rule still ranks the means (-0.75 best, -0.9 worst).
+      {"all negative",
+       {{-0.8, 1}, {-0.75, 4}, {-0.9, 100}},
+       {0.1 / 0.15 + 1.0, 1.0 + 0.5, 0.0 + 0.1},
+       {1.0, 0.5, 0.1}},
+      // All positive, four children: V / V_max against (V - V_min) / range.
+      {"all positive",
+       {{0.5, 20}, {0.25, 3}, {0.1, 7}, {0.4, 1}},
+       {1.0 + 1.0 / std::sqrt(20.0), 0.15 / 0.4 + 1.0 / std::sqrt(3.0), 0.0 + 1.0 / std::sqrt(7.0),
+        0.3 / 0.4 + 1.0},
+       {1.0 + 1.0 / std::sqrt(20.0), 0.5 + 1.0 / std::sqrt(3.0), 0.2 + 1.0 / std::sqrt(7.0),
+        0.8 + 1.0}},
+      // All equal and negative: no value term under either rule.
+      {"all equal",
+       {{-0.5, 1}, {-0.5, 4}, {-0.5, 9}},
+       {1.0, 0.5, 1.0 / 3.0},
+       {1.0, 0.5, 1.0 / 3.0}},
+      // A largest mean below FLT_MIN: the normaliser stays FLT_MIN.
+      {"tiny positive mean",
+       {{0.5 * flt_min, 1}, {-1.0, 1}},
+       {1.0 + 1.0, 0.0 + 1.0},
+       {0.5 + 1.0, 0.0 + 1.0}},
+  };
+  constexpr int n = 200000;
+  for (const Case& k : cases) {
+    CAPTURE(k.what);
+    for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+      CAPTURE(name(policy));
+      const std::vector<double>& expected =
+          policy == TreePolicy::proportional ? k.proportional : k.flt_min;
+      const std::vector<double>& other =
+          policy == TreePolicy::proportional ? k.flt_min : k.proportional;
+      // The rule and the hand formulas round differently (e.g. 0.15 / 0.4
+      // against (0.25 - 0.1) / (0.5 - 0.1)): a few ulp, 1e-14 relative.
+      const std::vector<double> w = weights(policy, k.children);
+      for (std::size_t c = 0; c < w.size(); ++c)
+        CHECK(w[c] == doctest::Approx(expected[c]).epsilon(1e-14));
+      double sum = 0.0, other_sum = 0.0;
+      for (std::size_t c = 0; c < w.size(); ++c) {
+        sum += expected[c];
+        other_sum += other[c];
+      }
+      const std::vector<double> f = frequencies(policy, k.children, n);
+      bool tells_uniform = false, tells_other = false;
+      for (std::size_t c = 0; c < f.size(); ++c) {
+        const double p = expected[c] / sum;
+        const double band = 5.0 * std::sqrt(p * (1.0 - p) / n);
+        MESSAGE(k.what << ", " << name(policy) << ", child " << c << ": frequency " << f[c]
+                       << ", expected " << p << " +- " << band);
+        CHECK(std::abs(f[c] - p) <= band);
+        tells_uniform =
+            tells_uniform || std::abs(p - 1.0 / static_cast<double>(f.size())) > 2 * band;
+        tells_other = tells_other || std::abs(p - other[c] / other_sum) > 2 * band;
+      }
+      CHECK(tells_uniform);
+      if (k.what != "all equal")
+        CHECK(tells_other);
+    }
+  }
+  // The draw's ends: u = 0 gives the first child, u just below 1 the last.
+  const std::vector<Child> ch = {{-0.8, 1}, {-0.75, 4}, {-0.9, 100}};
+  CHECK(proportional_child(TreePolicy::proportional_flt_min, ch.data(), 3, 0.0) == 0);
+  CHECK(proportional_child(TreePolicy::proportional_flt_min, ch.data(), 3,
+                           std::nextafter(1.0, 0.0)) == 2);
+}
+
+TEST_CASE("proportional tree policies: reproducible, and batched playouts count virtual visits") {
+  // Same seed: the same decision, bit for bit, sequentially and with 8
+  // playouts in flight; another seed draws another tree. In still air
+  // every mean is negative, so the FLT_MIN rule's draws depend on the
+  // visits alone: a batch's virtual visits are the visits the same
+  // playouts see sequentially, so batch 8 gives the sequential tree
+  // exactly (if virtual visits were not counted, it would not).
+  const UniformWind air(Vec3{0.05, -0.02, 0.01});
+  const KnownWind<UniformWind> known(air);
+  const GliderState s = level_flight(Glider{}.params().bank_step());
+  for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+    CAPTURE(name(policy));
+    for (const int batch : {1, 8}) {
+      CAPTURE(batch);
+      const MctsDecision a = decide(policy, batch, 800, 11, s, known);
+      const MctsDecision b = decide(policy, batch, 800, 11, s, known);
+      CHECK(a.move == b.move);
+      CHECK(a.visits == b.visits);
+      CHECK(a.values == b.values);
+      CHECK(a.nodes == b.nodes);
+      const MctsDecision c = decide(policy, batch, 800, 12, s, known);
+      CHECK(c.values != a.values);
+      // The draws change the tree: not UCT's.
+      const MctsDecision u = decide(TreePolicy::uct, batch, 800, 11, s, known);
+      CHECK(u.visits != a.visits);
+    }
+  }
+  const NoInformation none;
+  const MctsDecision one =
+      decide(TreePolicy::proportional_flt_min, 1, 1000, 3, level_flight(), none);
+  const MctsDecision eight =
+      decide(TreePolicy::proportional_flt_min, 8, 1000, 3, level_flight(), none);
+  CHECK(one.visits == eight.visits);
+  CHECK(one.values == eight.values);
+  CHECK(one.nodes == eight.nodes);
+  // With a value term (the range rule), batching changes which leaves are taken.
+  const MctsDecision p1 = decide(TreePolicy::proportional, 1, 1000, 3, level_flight(), none);
+  const MctsDecision p8 = decide(TreePolicy::proportional, 8, 1000, 3, level_flight(), none);
+  CHECK(p1.visits != p8.visits);
+  // The draws do not use the completions' keys: the planner with the
+  // proportional policy still repeats a decision on the same object.
+  MctsParams p;
+  p.playouts = 500;
+  p.tree_policy = TreePolicy::proportional;
+  Mcts<NoInformation> m(Glider{}, p, 5, 2);
+  const MctsDecision d1 = m.decide(level_flight(), none, 0.0, 4);
+  const MctsDecision d2 = m.decide(level_flight(), none, 0.0, 4);
+  CHECK(d1.values == d2.values);
+  const MctsDecision d3 = m.decide(level_flight(), none, 0.0, 5);  // another decision index
+  CHECK(d3.values != d1.values);
+}
+
+TEST_CASE(
+    "proportional tree policies find the better move; FLT_MIN spreads a sinking search evenly") {
+  // Towards a thermal 60 m to the left (the UCT test of test_mcts.cpp):
+  // both proportional rules turn in (+1) with a positive expected gain, for
+  // three seeds and with batches. Their expected gains are lower than
+  // UCT's (measured 0.27-0.30 against 0.68-0.70 v_c^2: the draws keep
+  // flying the worse subpaths, whose scores enter the means).
+  ThermalParams tp;
+  tp.x = 0.0;
+  tp.y = 0.0;
+  const Thermal thermal(tp);
+  const KnownWind<Thermal> known(thermal);
+  const GliderState towards{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
+  for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min})
+    for (const int batch : {1, 8})
+      for (const std::uint64_t seed : {1, 2, 3}) {
+        CAPTURE(name(policy));
+        CAPTURE(batch);
+        CAPTURE(seed);
+        const MctsDecision d = decide(policy, batch, 4000, seed, towards, known);
+        CHECK(d.move == 1);
+        CHECK(d.expected_gain > 0.0);
+        CHECK(d.values[0] < d.values[2]);
+      }
+  // Rolling out of a 30 deg bank in still air: every mean is negative and
+  // -1 is best by ~0.025 v_c^2 (test_mcts.cpp). All three policies roll
+  // out; UCT and the range rule put most playouts into the best child,
+  // while FLT_MIN, whose value terms all clamp to 0, draws by 1 / sqrt(N)
+  // alone and keeps the three root children's visits nearly equal.
+  // Measured over seeds 1-5 with 2000 playouts: max / min visits 1.8-1.9
+  // (UCT), 8.0-9.5 (range rule), 1.02-1.07 (FLT_MIN, each child within 4% of
+  // 2000 / 3). Bounds: > 1.4, > 3 and < 1.2 (each child within 10% of
+  // 2000 / 3): uniform draws alone would spread them by 21 visits (1 sigma,
+  // 3% of 2000 / 3); the 1 / sqrt(N) rule pulls them together.
+  const NoInformation none;
+  const GliderState banked = level_flight(3 * Glider{}.params().bank_step());
+  const auto ratio = [](const MctsDecision& d) {
+    const int hi = std::max({d.visits[0], d.visits[1], d.visits[2]});
+    const int lo = std::min({d.visits[0], d.visits[1], d.visits[2]});
+    return static_cast<double>(hi) / lo;
+  };
+  for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    CAPTURE(seed);
+    const MctsDecision u = decide(TreePolicy::uct, 1, 2000, seed, banked, none);
+    const MctsDecision p = decide(TreePolicy::proportional, 1, 2000, seed, banked, none);
+    const MctsDecision f = decide(TreePolicy::proportional_flt_min, 1, 2000, seed, banked, none);
+    MESSAGE("seed " << seed << " visits uct " << u.visits[0] << " " << u.visits[1] << " "
+                    << u.visits[2] << ", proportional " << p.visits[0] << " " << p.visits[1] << " "
+                    << p.visits[2] << ", flt_min " << f.visits[0] << " " << f.visits[1] << " "
+                    << f.visits[2]);
+    for (const MctsDecision* d : {&u, &p, &f}) {
+      CHECK(d->move == -1);
+      CHECK(d->values[0] < 0.0);
+      CHECK(d->values[1] < 0.0);
+      CHECK(d->values[2] < 0.0);
+    }
+    CHECK(ratio(u) > 1.4);
+    CHECK(ratio(p) > 3.0);
+    CHECK(ratio(f) < 1.2);
+    for (int c = 0; c < 3; ++c)
+      CHECK(std::abs(f.visits[c] - 2000.0 / 3.0) < 0.1 * 2000.0 / 3.0);
+  }
+}
+
+TEST_CASE("MctsParams.tree_policy: an unknown value is rejected by name") {
+  MctsParams p;
+  CHECK(p.tree_policy == TreePolicy::uct);  // the default
+  p.tree_policy = static_cast<TreePolicy>(3);
+  try {
+    p.validate();
+    FAIL("an out-of-range tree_policy was accepted");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(std::string(e.parameter()) == "MctsParams.tree_policy");
+    const std::string what = e.what();
+    CHECK(what.find(
+              "TreePolicy::uct, TreePolicy::proportional or TreePolicy::proportional_flt_min") !=
+          std::string::npos);
+  }
+  CHECK_THROWS_AS((Mcts<NoInformation>(Glider{}, p, 1, 0)), soaring::invalid_argument);
+  for (const TreePolicy ok :
+       {TreePolicy::uct, TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+    p.tree_policy = ok;
+    CHECK_NOTHROW(p.validate());
+  }
+}
