@@ -99,6 +99,18 @@ add_test(NAME study.resume_planner_options
     -DEXPECT_CONFIG=choice=most-visited -P "${_study_script}")
 set_tests_properties(study.resume_planner_options PROPERTIES LABELS study TIMEOUT 300)
 
+# (a1') The tree policy: written to config.toml and read back from it by a
+# fresh clone's --config config.toml --resume (the clone mode below), which
+# refuses a configuration whose keys differ and must give the uninterrupted
+# run's files.
+string(REPLACE ";" "|" _study_policy_arg
+  "${_study_tiny};--series;false;--tree-policy;proportional-flt-min")
+add_test(NAME study.resume_tree_policy
+  COMMAND "${CMAKE_COMMAND}" -DMODE=clone "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_policy_arg}" "-DWORK_DIR=${_study_work}/resume_tree_policy"
+    -DEXPECT_CONFIG=tree-policy=proportional-flt-min -P "${_study_script}")
+set_tests_properties(study.resume_tree_policy PROPERTIES LABELS study TIMEOUT 300)
+
 # (a2) A kind registered by a program of its own (custom_kind.cpp): the same
 # sweep with the kind partial-se beside the built-in kinds runs, stops and
 # resumes identically (its tasks, tau16_partial-se_tm2_f0 ..., run once each).
@@ -160,7 +172,9 @@ set(_study_bad_cases
   "playouts_beyond_int|playouts|--playouts|99999999999"
   "duration_huge|duration|--duration|1e12"
   "choice_unknown|choice|--choice|greedy"
-  "reuse_subtree_word|reuse-subtree|--reuse-subtree|sometimes")
+  "reuse_subtree_word|reuse-subtree|--reuse-subtree|sometimes"
+  "tree_policy_unknown|tree-policy|--tree-policy|greedy"
+  "tree_policy_unknown_in_config|tree-policy|CONFIG=tree-policy = flt-min")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)

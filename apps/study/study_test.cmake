@@ -14,7 +14,8 @@
 #       and resumed each time: the uninterrupted run's files, byte for byte.
 #   -DMODE=write_failure  the sweep with every file limited to 4 KiB (a
 #       failing write): exit 1, nothing marked finished; then --resume.
-#   -DMODE=clone   the sweep ARGS (with --series false, as a committed sweep)
+#   -DMODE=clone   STUDY, ARGS, WORK_DIR [, EXPECT_CONFIG=key=value]
+#       the sweep ARGS (with --series false, as a committed sweep)
 #       stopped after 3 tasks; its config.toml and finished task files copied
 #       to a new directory, as a fresh clone has them, and resumed there with
 #       --config <dir>/config.toml --resume: the uninterrupted run's summary,
@@ -129,6 +130,22 @@ function(expect_same_files a b)
   message(STATUS "${_nf} files identical in ${a} and ${b}")
 endfunction()
 
+# EXPECT_CONFIG=key=value: a key the run in `dir` must record in its
+# config.toml (string values are quoted there).
+function(expect_config dir)
+  if(NOT DEFINED EXPECT_CONFIG)
+    return()
+  endif()
+  string(REPLACE "=" ";" _kv "${EXPECT_CONFIG}")
+  list(GET _kv 0 _key)
+  list(GET _kv 1 _value)
+  file(STRINGS "${dir}/config.toml" _line REGEX "^${_key} = \"?${_value}\"?$")
+  if(NOT _line)
+    file(READ "${dir}/config.toml" _cfg)
+    message(FATAL_ERROR "config.toml does not record ${_key} = ${_value}:\n${_cfg}")
+  endif()
+endfunction()
+
 if(MODE STREQUAL "resume")
   set(A "${WORK_DIR}/once")
   set(B "${WORK_DIR}/resumed")
@@ -141,17 +158,7 @@ if(MODE STREQUAL "resume")
   finished_tasks("${A}" _all)
   list(LENGTH _all _total)
   expect_each_once("${A}" ${_total})
-  if(DEFINED EXPECT_CONFIG)
-    # A key the run must record in config.toml (string values are quoted there).
-    string(REPLACE "=" ";" _kv "${EXPECT_CONFIG}")
-    list(GET _kv 0 _key)
-    list(GET _kv 1 _value)
-    file(STRINGS "${A}/config.toml" _line REGEX "^${_key} = \"?${_value}\"?$")
-    if(NOT _line)
-      file(READ "${A}/config.toml" _cfg)
-      message(FATAL_ERROR "config.toml does not record ${_key} = ${_value}:\n${_cfg}")
-    endif()
-  endif()
+  expect_config("${A}")
 
   run(stop "${STUDY}" ${ARGS} --out "${B}" --stop-after 2)
   expect_rc(stop 3)
@@ -375,6 +382,7 @@ elseif(MODE STREQUAL "clone")
   set(C "${WORK_DIR}/clone")
   run(once "${STUDY}" ${ARGS} --out "${A}")
   expect_rc(once 0)
+  expect_config("${A}")
   finished_tasks("${A}" _all)
   list(LENGTH _all _total)
   run(stopped "${STUDY}" ${ARGS} --out "${B}" --stop-after 3)

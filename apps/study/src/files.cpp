@@ -128,6 +128,9 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
   if (c.planner.choice != MctsChoice::best_mean)
     planner_keys += "choice = \"" + std::string(choice_name(c.planner.choice)) + "\"\n";
+  if (c.planner.tree_policy != TreePolicy::uct)
+    planner_keys +=
+        "tree-policy = \"" + std::string(tree_policy_name(c.planner.tree_policy)) + "\"\n";
   if (c.planner.reuse_subtree)
     planner_keys += "reuse-subtree = true\n";
   if (!c.series)

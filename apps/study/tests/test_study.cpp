@@ -732,6 +732,65 @@ TEST_CASE("the planner's approximations are written to config.toml only when on"
   }
 }
 
+TEST_CASE(
+    "study tree-policy: the key round-trips through config.toml; each policy flies its own "
+    "numbers") {
+  // The names parse to the policies and back; the default (uct) is not
+  // written, so earlier runs' config.toml stay the same bytes.
+  CHECK(parse_tree_policy("uct") == TreePolicy::uct);
+  CHECK(parse_tree_policy(" proportional ") == TreePolicy::proportional);
+  CHECK(parse_tree_policy("proportional-flt-min") == TreePolicy::proportional_flt_min);
+  StudyConfig c = tiny();
+  CHECK(c.planner.tree_policy == TreePolicy::uct);
+  CHECK(to_toml(c).find("tree-policy") == std::string::npos);
+  for (const TreePolicy p : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+    c.planner.tree_policy = p;
+    CHECK(rejected_key(c) == "");
+    const std::string toml = to_toml(c);
+    CAPTURE(toml);
+    CHECK_NOTHROW(detail::study::check_config_text(toml, "config.toml"));
+    // The written line, read back as the config file's value.
+    const std::string key = "tree-policy = \"";
+    const auto at = toml.find(key);
+    REQUIRE(at != std::string::npos);
+    const auto end = toml.find("\"\n", at + key.size());
+    REQUIRE(end != std::string::npos);
+    const std::string value = toml.substr(at + key.size(), end - at - key.size());
+    CHECK(value == tree_policy_name(p));
+    CHECK(parse_tree_policy(value) == p);
+  }
+  // A bad value names the key and the allowed values; so does validate().
+  try {
+    (void)parse_tree_policy("greedy");
+    FAIL("parse_tree_policy accepted 'greedy'");
+  } catch (const soaring::invalid_argument& e) {
+    CHECK(e.parameter() == "tree-policy");
+    const std::string what = e.what();
+    CHECK(what.find("greedy") != std::string::npos);
+    CHECK(what.find("uct, proportional or proportional-flt-min") != std::string::npos);
+  }
+  c.planner.tree_policy = static_cast<TreePolicy>(5);
+  CHECK(rejected_key(c) == "tree-policy");
+  // A tiny task flown with each policy: the planning gliders (partial and
+  // full information) make other decisions, so their results differ from
+  // uct's and from each other; the random gliders do not plan.
+  c = tiny();
+  c.kinds = {"partial", "full"};
+  c.validate();
+  const Task task = tasks(c).front();
+  std::vector<std::vector<GliderResult>> results;
+  for (const TreePolicy p :
+       {TreePolicy::uct, TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+    c.planner.tree_policy = p;
+    results.push_back(run_task(c, task).gliders);
+  }
+  CHECK(results[1] != results[0]);
+  CHECK(results[2] != results[0]);
+  CHECK(results[2] != results[1]);
+  // And each is reproducible.
+  CHECK(run_task(c, task).gliders == results[2]);
+}
+
 TEST_CASE("study run_task flies the configured dynamics") {
   // The same task flown by gliders and by sailplanes: the sailplane's
   // records hold its c_L levels and it flies 2-3 times faster (start at

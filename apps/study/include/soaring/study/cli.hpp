@@ -180,6 +180,12 @@ inline int cli(int argc, char** argv) {
   auto* o_choice = app.add_option("--choice", choice,
                                   "the move taken: best-mean (default; the root child with the "
                                   "highest mean value) or most-visited");
+  std::string tree_policy;
+  auto* o_tree_policy = app.add_option(
+      "--tree-policy", tree_policy,
+      "the planner's selection among visited children: uct (default), proportional (a draw "
+      "weighted by range-normalised mean + 1/sqrt(visits)) or proportional-flt-min (the "
+      "reference code's normalisation; docs/planning.md#tree-policies)");
   auto* o_reuse = app.add_option("--reuse-subtree", reuse_subtree,
                                  "true: the chosen child's subtree seeds the next decision's "
                                  "tree (default false: a new tree per decision)");
@@ -317,6 +323,8 @@ inline int cli(int argc, char** argv) {
           parse_integer("seed", seed, 0, std::numeric_limits<long long>::max()));
     if (o_choice->count())
       config.planner.choice = parse_choice(choice);
+    if (o_tree_policy->count())
+      config.planner.tree_policy = parse_tree_policy(tree_policy);
     if (o_reuse->count())
       config.planner.reuse_subtree = reuse_subtree;
     if (o_series->count())

@@ -30,6 +30,10 @@ enum class DynamicsKind { glider, sailplane };
 // Parses "best-mean" or "most-visited" (key choice).
 [[nodiscard]] MctsChoice parse_choice(std::string_view s);
 [[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
+// Parses "uct", "proportional" or "proportional-flt-min" (key tree-policy,
+// MctsParams::tree_policy).
+[[nodiscard]] TreePolicy parse_tree_policy(std::string_view s);
+[[nodiscard]] std::string_view tree_policy_name(TreePolicy p) noexcept;
 
 // Parses list items of `key`: numbers, and for tau-c also "inf" / "frozen"
 // (a frozen field). An empty list, or an empty item ("--memory ''",
@@ -70,8 +74,8 @@ struct StudyConfig {
   SailplaneParams sailplane{};
   // From the preset (no keys of their own).
   GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
-  MctsParams planner{};   // keys depth, playouts, choice, reuse-subtree, segment-map, batch,
-                          // wind-grid
+  MctsParams planner{};   // keys depth, playouts, choice, tree-policy, reuse-subtree,
+                          // segment-map, batch, wind-grid
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
 
