@@ -204,8 +204,8 @@ TEST_CASE("proportional tree policies: reproducible, and batched playouts count 
   const MctsDecision p1 = decide(TreePolicy::proportional, 1, 1000, 3, level_flight(), none);
   const MctsDecision p8 = decide(TreePolicy::proportional, 8, 1000, 3, level_flight(), none);
   CHECK(p1.visits != p8.visits);
-  // The draws do not use the completions' keys: the planner with the
-  // proportional policy still repeats a decision on the same object.
+  // No state carries over between decisions: the same decision on the same
+  // planner repeats, another decision index draws another tree.
   MctsParams p;
   p.playouts = 500;
   p.tree_policy = TreePolicy::proportional;
