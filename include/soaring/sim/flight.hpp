@@ -3,7 +3,8 @@
 // together (docs/flight.md).
 //
 // Per integration step dt (GliderParams::dt), at time t_n = t_0 + n dt:
-//   1. every field_step the field advances (exact OU update over the step);
+//   1. every field_step the field advances (FourierWind: its exact OU update,
+//      or Euler-Maruyama with WindParams::update, over the step);
 //      the wind is piecewise constant in time, so each glider's energy
 //      eps = V^2/2 + z jumps there by 1/2 |u - w_new|^2 - 1/2 |u - w_old|^2,
 //      which is the dw/dt part of the gust term and is added to it;

@@ -5,7 +5,9 @@
 //   w_i(x, t) = sum_n c_{i,n}(t) exp(i k_n . x),  k_n = 2 pi n / B,
 // on the periodic box [0, B)^3, with E|c_{i,n}|^2 = P_n proportional to
 // |k_n|^(-11/3) (normalised so each component's variance is sigma^2) and each
-// mode an Ornstein-Uhlenbeck process with time scale tau_n.
+// mode an Ornstein-Uhlenbeck process with time scale tau_n, advanced by its
+// exact transition or, with WindParams::update, by Euler-Maruyama steps
+// (wind/fourier_wind/transition.hpp).
 //
 // Units: the parameters are SI (WindParams); the methods work in the
 // non-dimensional units of WindParams::scales (positions in l_c, velocities
@@ -37,6 +39,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/wind/concepts.hpp"
 #include "soaring/wind/fourier_wind/phases.hpp"
+#include "soaring/wind/fourier_wind/transition.hpp"
 #include "soaring/wind/params.hpp"
 #include "soaring/wind/spectrum.hpp"
 
@@ -121,14 +124,18 @@ class FourierWind {
     evaluate_jets(points, out);
   }
 
-  // Advances every mode by the exact Ornstein-Uhlenbeck transition over dt
-  // (valid for any dt > 0). Noise for step s is keyed by (seed, s, mode).
+  // Advances every mode over dt by params().update (wind/fourier_wind/
+  // transition.hpp): the exact Ornstein-Uhlenbeck transition (the default,
+  // valid for any dt > 0) or the Euler-Maruyama step (dt below the shortest
+  // mode time scale, else this throws and changes nothing). Noise for step s
+  // is keyed by (seed, s, mode), the same for both updates.
   void advance(double dt) {
     detail::require_positive(dt, "FourierWind::advance dt");
+    if (!params_.is_frozen() && dt != transition_.dt())
+      transition_.build(spectrum_, dt, params_.update);
     ++steps_;
     time_ += dt;
     if (params_.is_frozen()) return;
-    if (dt != table_dt_) build_transition_table(dt);
     const CounterRng rng(params_.seed, RngDomain::wind_update);
     const int slices = slice_count();
     const std::uint64_t step = steps_;
@@ -137,7 +144,7 @@ class FourierWind {
 #endif
     for (int s = 0; s < slices; ++s) {
       const auto [begin, end] = slice_range(s);
-      ou_update(rng, step, begin, end);
+      transition_.apply(rng, step, n2_, re_, im_, begin * plane_size(), end * plane_size());
     }
   }
 
@@ -258,45 +265,6 @@ class FourierWind {
             re_[c][m] = amp * z[2 * c];
             im_[c][m] = amp * z[2 * c + 1];
           }
-        }
-      }
-    }
-  }
-
-  // decay_[q] = exp(-dt / tau), kick_[q] = sqrt(P/2 (1 - decay^2)) per |n|^2.
-  void build_transition_table(double dt) {
-    const int qmax = spectrum_.max_n2();
-    decay_.assign(static_cast<std::size_t>(qmax) + 1, 1.0);
-    kick_.assign(static_cast<std::size_t>(qmax) + 1, 0.0);
-    for (int q = 1; q <= qmax; ++q) {
-      if (spectrum_.multiplicity(q) == 0) continue;
-      const double x = dt / spectrum_.time_scale(q);
-      decay_[q] = std::exp(-x);
-      // 1 - exp(-2x) via expm1 keeps precision for dt << tau.
-      kick_[q] = std::sqrt(0.5 * spectrum_.variance(q) * -std::expm1(-2.0 * x));
-    }
-    table_dt_ = dt;
-  }
-
-  void ou_update(const CounterRng& rng, std::uint64_t step, int plane_begin, int plane_end) {
-    constexpr std::size_t chunk = 128;
-    alignas(64) std::array<double, 6 * chunk> xi;
-    alignas(64) std::array<double, chunk> a, b;
-    const std::size_t first = plane_begin * plane_size();
-    const std::size_t last = plane_end * plane_size();
-    for (std::size_t m0 = first; m0 < last; m0 += chunk) {
-      const std::size_t len = std::min(last - m0, chunk);
-      rng.normals(6 * m0, std::span<double>(xi.data(), 6 * len), step);
-      for (std::size_t j = 0; j < len; ++j) {
-        a[j] = decay_[n2_[m0 + j]];
-        b[j] = kick_[n2_[m0 + j]];
-      }
-      for (int c = 0; c < 3; ++c) {
-        double* re = re_[c].data() + m0;
-        double* im = im_[c].data() + m0;
-        for (std::size_t j = 0; j < len; ++j) {
-          re[j] = re[j] * a[j] + b[j] * xi[6 * j + 2 * c];
-          im[j] = im[j] * a[j] + b[j] * xi[6 * j + 2 * c + 1];
         }
       }
     }
@@ -479,8 +447,7 @@ class FourierWind {
   std::uint64_t steps_ = 0;
   std::vector<std::uint32_t> n2_;
   std::array<std::vector<double>, 3> re_, im_;
-  double table_dt_ = 0.0;
-  std::vector<double> decay_, kick_;
+  detail::ModeTransition transition_;
 };
 
 static_assert(WindFieldWithJets<FourierWind>, "FourierWind must model WindFieldWithJets");
