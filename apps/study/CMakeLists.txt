@@ -117,6 +117,15 @@ add_test(NAME study.resume_from_committed
     "-DARGS=${_study_clone_arg}" "-DWORK_DIR=${_study_work}/clone" -P "${_study_script}")
 set_tests_properties(study.resume_from_committed PROPERTIES LABELS study TIMEOUT 300)
 
+# (a4) The same with the Euler-Maruyama field update: config.toml records
+# field-update, and the clone resumed from it alone gives the uninterrupted
+# run's files (an exact-update resume would not).
+string(REPLACE ";" "|" _study_em_arg "${_study_tiny};--series;false;--field-update;euler-maruyama")
+add_test(NAME study.resume_from_committed_field_update
+  COMMAND "${CMAKE_COMMAND}" -DMODE=clone "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_em_arg}" "-DWORK_DIR=${_study_work}/clone_field_update" -P "${_study_script}")
+set_tests_properties(study.resume_from_committed_field_update PROPERTIES LABELS study TIMEOUT 300)
+
 # (b) With MPI: 2 ranks give the 1-process files byte for byte (also after a
 # --stop-after / --resume cycle under MPI).
 find_package(MPI QUIET COMPONENTS CXX)
@@ -160,7 +169,10 @@ set(_study_bad_cases
   "playouts_beyond_int|playouts|--playouts|99999999999"
   "duration_huge|duration|--duration|1e12"
   "choice_unknown|choice|--choice|greedy"
-  "reuse_subtree_word|reuse-subtree|--reuse-subtree|sometimes")
+  "reuse_subtree_word|reuse-subtree|--reuse-subtree|sometimes"
+  "field_update_unknown|field-update|--field-update|milstein"
+  "field_update_unknown_in_config|field-update|CONFIG=field-update = euler"
+  "field_update_tau_too_short|field-update|--field-update|euler-maruyama|--tau-c|16,0.3")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)

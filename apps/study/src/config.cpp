@@ -65,6 +65,20 @@ std::string_view choice_name(MctsChoice c) noexcept {
   return c == MctsChoice::most_visited ? "most-visited" : "best-mean";
 }
 
+FieldUpdate parse_field_update(std::string_view s) {
+  const std::string t = detail::study::trim(s);
+  if (t == "exact")
+    return FieldUpdate::exact;
+  if (t == "euler-maruyama")
+    return FieldUpdate::euler_maruyama;
+  detail::throw_invalid("field-update", t.empty() ? std::string("\"\"") : t,
+                        "exact or euler-maruyama");
+}
+
+std::string_view field_update_name(FieldUpdate u) noexcept {
+  return u == FieldUpdate::euler_maruyama ? "euler-maruyama" : "exact";
+}
+
 std::vector<double> parse_number_list(std::span<const std::string> items, std::string_view key,
                                       bool allow_frozen) {
   std::vector<std::string> parts;
@@ -162,6 +176,7 @@ WindParams StudyConfig::wind(double tau, std::uint64_t field_seed) const {
   p.tau_c = tau;
   p.seed = field_seed;
   p.scales = glider.scales;
+  p.update = field_update;
   return p;
 }
 
@@ -260,6 +275,19 @@ void StudyConfig::validate() const {
           "a finite number >= 0 (k of c_D = c_D0 + k c_L^2)");
   require(std::isfinite(sailplane.wing_loading) && sailplane.wing_loading > 0.0, "wing-loading",
           sailplane.wing_loading, "a finite number > 0 [kg/m^2]");
+  require(field_update == FieldUpdate::exact || field_update == FieldUpdate::euler_maruyama,
+          "field-update", static_cast<int>(field_update), "exact or euler-maruyama");
+  // Euler-Maruyama steps must be shorter than every mode's time scale
+  // (FourierWind::advance refuses them otherwise): check before any task runs.
+  if (field_update == FieldUpdate::euler_maruyama)
+    for (double t : tau_c) {
+      const double tau_min = wind(t, 0).shortest_time_scale();
+      require(flight.field_step < tau_min, "field-update", "euler-maruyama",
+              "exact, or euler-maruyama with the field step " + shortest(flight.field_step) +
+                  " s below the shortest mode time scale (" + shortest(tau_min) +
+                  " s at tau-c = " + shortest(t) + ", n = " + std::to_string(n) +
+                  "): a longer tau-c or a smaller n");
+    }
   glider.validate();
   if (dynamics == DynamicsKind::sailplane)
     sailplane_params().validate();

@@ -132,6 +132,10 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "reuse-subtree = true\n";
   if (!c.series)
     planner_keys += "series = false\n";
+  // The wind's update only when not the exact default (the same reason).
+  std::string wind_keys;
+  if (c.field_update != FieldUpdate::exact)
+    wind_keys = "field-update = \"" + std::string(field_update_name(c.field_update)) + "\"\n";
   std::string sailplane_keys;
   if (c.dynamics == DynamicsKind::sailplane)
     sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
@@ -156,7 +160,7 @@ std::string to_toml(const StudyConfig& c) {
     << "depth = " << c.planner.depth << "\n"
     << "seed = " << c.seed << "\n"
     << "record-interval = " << detail::study::shortest(c.flight.record_interval) << "\n"
-    << planner_keys << sailplane_keys
+    << planner_keys << wind_keys << sailplane_keys
     << "# from the preset: decision interval "
     << detail::study::shortest(c.glider.decision_interval) << " s, dt "
     << detail::study::shortest(c.glider.dt) << " s, sample interval "

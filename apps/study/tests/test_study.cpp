@@ -732,6 +732,95 @@ TEST_CASE("the planner's approximations are written to config.toml only when on"
   }
 }
 
+TEST_CASE("study field-update: exact by default, recorded only when not; it moves a field, not a frozen one") {
+  StudyConfig c = tiny();
+  CHECK(c.field_update == FieldUpdate::exact);  // the default
+  CHECK(c.wind(16.0, 1).update == FieldUpdate::exact);
+  // An exact run's config.toml has no field-update key (as before the key).
+  CHECK(to_toml(c).find("field-update") == std::string::npos);
+  for (const FieldUpdate u : {FieldUpdate::exact, FieldUpdate::euler_maruyama})
+    CHECK(parse_field_update(field_update_name(u)) == u);
+  CHECK(parse_field_update(" euler-maruyama ") == FieldUpdate::euler_maruyama);
+  c.field_update = FieldUpdate::euler_maruyama;
+  CHECK(rejected_key(c) == "");
+  CHECK(c.wind(16.0, 1).update == FieldUpdate::euler_maruyama);
+  // The key round-trips through config.toml: the recorded value parses back.
+  const std::string toml = to_toml(c);
+  const std::string key = "field-update = \"";
+  const std::size_t at = toml.find(key);
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = toml.find("\"\n", at + key.size());
+  REQUIRE(end != std::string::npos);
+  CHECK(toml.substr(at + key.size(), end - at - key.size()) == "euler-maruyama");
+  CHECK(parse_field_update(toml.substr(at + key.size(), end - at - key.size())) ==
+        FieldUpdate::euler_maruyama);
+  // Bad values are named.
+  for (const char* bad : {"milstein", "", "Exact", "euler_maruyama"}) {
+    CAPTURE(bad);
+    try {
+      (void)parse_field_update(bad);
+      FAIL("parse_field_update accepted it");
+    } catch (const soaring::invalid_argument& e) {
+      CHECK(e.parameter() == "field-update");
+      CHECK(std::string(e.what()).find("exact or euler-maruyama") != std::string::npos);
+    }
+  }
+  StudyConfig bad = tiny();
+  bad.field_update = static_cast<FieldUpdate>(7);
+  CHECK(rejected_key(bad) == "field-update");
+  // Euler-Maruyama needs the field step (0.5 s) below every tau_n: at N = 8
+  // the shortest is 1.33 tau_c, so tau_c = 0.3 s is refused (0.4 s), and
+  // accepted with the exact update.
+  bad = tiny();
+  bad.tau_c = {16.0, 0.3};
+  CHECK(rejected_key(bad) == "");
+  bad.field_update = FieldUpdate::euler_maruyama;
+  CHECK(rejected_key(bad) == "field-update");
+  bad.tau_c = {16.0, 0.5};  // tau_min = 0.66 s
+  CHECK(rejected_key(bad) == "");
+
+  // A tiny run: at tau_c = 16 s the two updates fly different numbers, in a
+  // frozen field the same bits.
+  StudyConfig exact = tiny();
+  exact.kinds = {"random", "full"};
+  exact.validate();
+  StudyConfig em = exact;
+  em.field_update = FieldUpdate::euler_maruyama;
+  em.validate();
+  int moving = 0, frozen = 0;
+  for (const Task& t : tasks(exact)) {
+    if (t.field != 0)
+      continue;
+    CAPTURE(t.id());
+    const TaskResult a = run_task(exact, t);
+    const TaskResult b = run_task(em, t);
+    REQUIRE(a.tracks.size() == b.tracks.size());
+    bool same = a.gliders == b.gliders;
+    for (std::size_t g = 0; g < a.tracks.size(); ++g) {
+      REQUIRE(a.tracks[g].size() == b.tracks[g].size());
+      // The same initial field and starts.
+      CHECK(a.tracks[g].front().wz == b.tracks[g].front().wz);
+      for (std::size_t r = 0; r < a.tracks[g].size(); ++r) {
+        const FlightRow& x = a.tracks[g][r];
+        const FlightRow& y = b.tracks[g][r];
+        same = same && x.z == y.z && x.energy == y.energy && x.wx == y.wx && x.wy == y.wy &&
+               x.wz == y.wz;
+      }
+    }
+    if (std::isinf(t.configuration.tau_c)) {
+      ++frozen;
+      CHECK(same);
+    } else {
+      ++moving;
+      CHECK(!same);
+      // The winds differ at the end (not only the decisions).
+      CHECK(a.tracks[0].back().wz != b.tracks[0].back().wz);
+    }
+  }
+  CHECK(moving == 2);
+  CHECK(frozen == 2);
+}
+
 TEST_CASE("study run_task flies the configured dynamics") {
   // The same task flown by gliders and by sailplanes: the sailplane's
   // records hold its c_L levels and it flies 2-3 times faster (start at

@@ -183,6 +183,11 @@ inline int cli(int argc, char** argv) {
   auto* o_reuse = app.add_option("--reuse-subtree", reuse_subtree,
                                  "true: the chosen child's subtree seeds the next decision's "
                                  "tree (default false: a new tree per decision)");
+  std::string field_update;
+  auto* o_update = app.add_option("--field-update", field_update,
+                                  "the wind's mode update: exact (default; the exact "
+                                  "Ornstein-Uhlenbeck transition) or euler-maruyama (the "
+                                  "reference code's step; docs/wind.md#field-updates)");
   bool series = true;
   auto* o_series = app.add_option("--series", series,
                                   "true (default): write each task's time series "
@@ -319,6 +324,8 @@ inline int cli(int argc, char** argv) {
       config.planner.choice = parse_choice(choice);
     if (o_reuse->count())
       config.planner.reuse_subtree = reuse_subtree;
+    if (o_update->count())
+      config.field_update = parse_field_update(field_update);
     if (o_series->count())
       config.series = series;
     if (o_record->count())

@@ -31,6 +31,10 @@ enum class DynamicsKind { glider, sailplane };
 [[nodiscard]] MctsChoice parse_choice(std::string_view s);
 [[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
 
+// Parses "exact" or "euler-maruyama" (key field-update); throws naming it.
+[[nodiscard]] FieldUpdate parse_field_update(std::string_view s);
+[[nodiscard]] std::string_view field_update_name(FieldUpdate u) noexcept;
+
 // Parses list items of `key`: numbers, and for tau-c also "inf" / "frozen"
 // (a frozen field). An empty list, or an empty item ("--memory ''",
 // "2,,5"), is rejected naming the key.
@@ -64,6 +68,10 @@ struct StudyConfig {
   // large sweeps whose files are kept (the rates and the fit are the same).
   bool series = true;
   DynamicsKind dynamics = DynamicsKind::glider;  // key dynamics
+  // Key field-update: the wind's mode update over each field step (exact
+  // Ornstein-Uhlenbeck, or the reference code's Euler-Maruyama step;
+  // docs/wind.md#field-updates).
+  FieldUpdate field_update = FieldUpdate::exact;
   // The sailplane's polar and wing loading (keys sailplane-cd0, sailplane-k,
   // wing-loading); its bank control and timing are the preset's, those of
   // `glider` (sailplane_params()).
@@ -103,7 +111,8 @@ struct StudyConfig {
   // Partial-information memory M (samples) for t_m seconds.
   [[nodiscard]] int memory_samples(double t_m) const noexcept;
   [[nodiscard]] bool has(std::string_view kind) const noexcept;
-  // The wind of one field: n, sigma, the preset's scales, tau, field_seed.
+  // The wind of one field: n, sigma, the preset's scales, field-update, tau,
+  // field_seed.
   [[nodiscard]] WindParams wind(double tau, std::uint64_t field_seed) const;
 
   // Throws soaring::invalid_argument naming the first bad key.
