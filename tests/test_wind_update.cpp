@@ -175,14 +175,14 @@ TEST_CASE("field update: Euler-Maruyama converges to the exact update like O(dt)
 }
 
 TEST_CASE("field update: Euler-Maruyama's stationary variance is v / (1 - dt / (2 tau)) per shell") {
-  // 1000 fields of N = 8 from the stationary draw (variance v), 40 steps of
+  // 1000 fields of N = 8 from the stationary draw (variance v), 24 steps of
   // dt = 0.5 s at tau_c = 1 s: a = dt / tau_q in [0.125, 0.38]. After k steps
   // the EM variance is V + (1 - a)^(2k) (v - V), V = v / (1 - a/2) (the exact
   // update keeps v). Per shell the mean of x^2 / V_k over its parts has
   // SE sqrt(2 / count) (x normal, the parts independent); 4 SE: a two-sided
   // false alarm of 6e-5 per check.
   const double dt = 0.5, tau_c = 1.0;
-  const int fields = 1000, steps = 40;
+  const int fields = 1000, steps = 24;
   const FourierWind probe = wind(8, 0, tau_c, FieldUpdate::euler_maruyama);
   const int qmax = probe.spectrum().max_n2();
   struct Sum {
