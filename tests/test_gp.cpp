@@ -24,6 +24,8 @@
 #include <span>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "soaring/kernel/kernel.hpp"
@@ -789,6 +791,12 @@ TEST_CASE("at_time: Tabulated<LatticeKernel> and a generic kernel (SquaredExpone
   }
 }
 
+// The mean and variance of a time slice at x, in one compiled copy.
+template <class Slice>
+[[gnu::noinline]] std::pair<Vec3, double> slice_at(const Slice& s, const Vec3& x) {
+  return {s.predict(x), s.variance(x)};
+}
+
 TEST_CASE("at_time: staleness, refill, empty window, bad time, threads") {
   WindParams wp;
   const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wp), 50.0, 30.0);
@@ -822,14 +830,18 @@ TEST_CASE("at_time: staleness, refill, empty window, bad time, threads") {
   CHECK_FALSE(TimeSliceOf<decltype(gp)>{}.valid());
 
   // Four threads share one const slice: bit-identical to the serial results.
+  // Both go through one non-inlined function (slice_at): GCC contracts
+  // a * b + c into FMAs per inlined copy, so the same source arithmetic
+  // inlined at two call sites may round differently in the last bit; what
+  // is tested is that concurrent calls on a shared slice give the serial
+  // results of the same code.
   const auto& cs = slice;
   std::vector<Vec3> xs(101), serial(101);
   std::vector<double> serial_var(101);
   const CounterRng rng(9, RngDomain::user);
   for (std::size_t i = 0; i < xs.size(); ++i) {
     xs[i] = path.x + 2.0 * Vec3{rng.normal(i, 1), rng.normal(i, 2), rng.normal(i, 3)};
-    serial[i] = cs.predict(xs[i]);
-    serial_var[i] = cs.variance(xs[i]);
+    std::tie(serial[i], serial_var[i]) = slice_at(cs, xs[i]);
   }
   std::vector<int> mismatches(4, 0);
   {
@@ -838,7 +850,7 @@ TEST_CASE("at_time: staleness, refill, empty window, bad time, threads") {
       pool.emplace_back([&, th] {
         for (int rep = 0; rep < 20; ++rep)
           for (std::size_t i = 0; i < xs.size(); ++i)
-            if (!same(cs.predict(xs[i]), serial[i]) || cs.variance(xs[i]) != serial_var[i])
+            if (const auto [m, v] = slice_at(cs, xs[i]); !same(m, serial[i]) || v != serial_var[i])
               ++mismatches[th];
       });
     for (auto& t : pool)
