@@ -159,6 +159,10 @@ if(SOARING_BUILD_TESTS)
     message(WARNING "soaring: ${Python3_EXECUTABLE} cannot import pytest (Debian: "
       "python3-pytest); the Python tests are not registered")
   else()
+    set(_soaring_install_env "")
+    if(SOARING_INSTALL)  # test_install.py installs the component python
+      set(_soaring_install_env "SOARING_BUILD_DIR=${PROJECT_BINARY_DIR};SOARING_PYTHON_INSTALL_DIR=${SOARING_PYTHON_INSTALL_DIR};SOARING_CMAKE=${CMAKE_COMMAND};")
+    endif()
     set(_soaring_study_program "")
     if(TARGET study)  # the C++ program soaring.study.run is compared with
       set(_soaring_study_program "SOARING_STUDY_PROGRAM=$<TARGET_FILE:study>;")
@@ -173,7 +177,7 @@ if(SOARING_BUILD_TESTS)
         LABELS python
         TIMEOUT 300
         ENVIRONMENT
-          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};SOARING_BUILD_DIR=${PROJECT_BINARY_DIR};SOARING_PYTHON_INSTALL_DIR=${SOARING_PYTHON_INSTALL_DIR};SOARING_CMAKE=${CMAKE_COMMAND};${_soaring_study_program}PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};${_soaring_install_env}${_soaring_study_program}PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
     endforeach()
   endif()
 endif()

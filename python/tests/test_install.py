@@ -18,7 +18,7 @@ def test_install_component_python(tmp_path):
     rel = os.environ.get("SOARING_PYTHON_INSTALL_DIR")
     cmake = os.environ.get("SOARING_CMAKE", "cmake")
     if not build or not rel:
-        pytest.skip("SOARING_BUILD_DIR is not set (run the tests through ctest)")
+        pytest.skip("SOARING_BUILD_DIR is not set (run through ctest, with SOARING_INSTALL on)")
     prefix = tmp_path / "prefix"
     subprocess.run([cmake, "--install", build, "--component", "python", "--prefix", str(prefix)],
                    check=True, capture_output=True)
