@@ -196,6 +196,26 @@ TEST_CASE("GpParams: bad values throw soaring::invalid_argument naming the param
     double variance() const { return 1.0; }
   };
   CHECK_THROWS_AS(GaussianProcess<Unnormalised>{Unnormalised{}}, soaring::invalid_argument);
+
+  // A kernel with a validate() is checked by the GP: SquaredExponentialKernel
+  // is an aggregate, and a negative or NaN length would otherwise give a
+  // kernel that is 1 at r = 0 and looks normalised.
+  const auto kernel_throws = [](SquaredExponentialKernel k, const std::string& name) {
+    CAPTURE(name);
+    try {
+      const GaussianProcess<SquaredExponentialKernel> gp(k);
+      FAIL("no exception");
+    } catch (const soaring::invalid_argument& e) {
+      CHECK(e.parameter() == name);
+    }
+  };
+  kernel_throws({-1.0, 1.0, 1.0}, "SquaredExponentialKernel.length");
+  kernel_throws({std::numeric_limits<double>::quiet_NaN(), 1.0, 1.0},
+                "SquaredExponentialKernel.length");
+  kernel_throws({1.0, 0.0, 1.0}, "SquaredExponentialKernel.time");
+  kernel_throws({1.0, 1.0, -2.0}, "SquaredExponentialKernel.sigma2");
+  CHECK_NOTHROW(GaussianProcess<SquaredExponentialKernel>(
+      SquaredExponentialKernel{1.0, std::numeric_limits<double>::infinity(), 1.0}));
 }
 
 TEST_CASE("bordering phase: A^{-1} and predictions equal a fresh factorisation at every size") {

@@ -135,6 +135,9 @@ class GaussianProcess {
 
   explicit GaussianProcess(K kernel, const GpParams& params = {})
       : kernel_(std::move(kernel)), params_((params.validate(), params)) {
+    // A kernel with its own checks (an aggregate such as
+    // SquaredExponentialKernel cannot check itself on construction).
+    if constexpr (requires(const K& k) { k.validate(); }) kernel_.validate();
     sigma2_ = static_cast<double>(kernel_.variance());
     detail::require(std::isfinite(sigma2_) && sigma2_ > 0.0, "GaussianProcess kernel.variance()",
                     sigma2_, "a finite number > 0");
