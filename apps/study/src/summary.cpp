@@ -40,10 +40,14 @@ double efficiency(double c, double c_min, double c_max) noexcept {
     return std::numeric_limits<double>::quiet_NaN();
   return (c - c_min) / (c_max - c_min);
 }
-double efficiency_se(double c_se, double c_min, double c_max) noexcept {
-  if (std::isnan(c_se) || std::isnan(c_min) || std::isnan(c_max) || c_max == c_min)
+double efficiency_se(double c, double c_se, double c_min, double c_min_se, double c_max,
+                     double c_max_se) noexcept {
+  const double eta = efficiency(c, c_min, c_max);
+  if (std::isnan(eta) || std::isnan(c_se) || std::isnan(c_min_se) || std::isnan(c_max_se))
     return std::numeric_limits<double>::quiet_NaN();
-  return c_se / std::abs(c_max - c_min);
+  // d eta / dc = 1 / D, d eta / d c_min = -(1 - eta) / D, d eta / d c_max = -eta / D.
+  const double a = c_se, b = (1.0 - eta) * c_min_se, e = eta * c_max_se;
+  return std::sqrt(a * a + b * b + e * e) / std::abs(c_max - c_min);
 }
 
 std::vector<ConfigurationSummary> summarize(
@@ -82,28 +86,29 @@ std::vector<ConfigurationSummary> summarize(
                                : std::numeric_limits<double>::quiet_NaN();
     out.push_back(s);
   }
-  const auto climb_of = [&](double tau, std::string_view k) {
+  const auto bound_of = [&](double tau, std::string_view k) -> const ConfigurationSummary* {
     for (const ConfigurationSummary& s : out)
       if (s.configuration.tau_c == tau && s.configuration.kind == k)
-        return s.climb;
-    return std::numeric_limits<double>::quiet_NaN();
+        return &s;
+    return nullptr;
   };
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   const double glide = glide_climb(c);
   for (ConfigurationSummary& s : out) {
-    const double lo = climb_of(s.configuration.tau_c, lower_bound_kind);
-    const double hi = climb_of(s.configuration.tau_c, upper_bound_kind);
+    const ConfigurationSummary* low = bound_of(s.configuration.tau_c, lower_bound_kind);
+    const ConfigurationSummary* high = bound_of(s.configuration.tau_c, upper_bound_kind);
+    const double lo = low ? low->climb : nan, lo_se = low ? low->climb_se : nan;
+    const double hi = high ? high->climb : nan, hi_se = high ? high->climb_se : nan;
     s.efficiency = efficiency(s.climb, lo, hi);
     s.efficiency_glide = efficiency(s.climb, glide, hi);
     s.efficiency_glide_se = s.configuration.kind != upper_bound_kind
-                                ? efficiency_se(s.climb_se, glide, hi)
-                                : std::numeric_limits<double>::quiet_NaN();
+                                ? efficiency_se(s.climb, s.climb_se, glide, 0.0, hi, hi_se)
+                                : nan;
     if (!std::isnan(s.efficiency_glide) && s.configuration.kind == upper_bound_kind)
       s.efficiency_glide = 1.0;
     const bool bound = s.configuration.kind == lower_bound_kind ||
                        s.configuration.kind == upper_bound_kind;
-    s.efficiency_se = !bound
-                          ? efficiency_se(s.climb_se, lo, hi)
-                          : std::numeric_limits<double>::quiet_NaN();
+    s.efficiency_se = !bound ? efficiency_se(s.climb, s.climb_se, lo, lo_se, hi, hi_se) : nan;
     // By definition (the formula gives them up to rounding).
     if (!std::isnan(s.efficiency) && s.configuration.kind == lower_bound_kind)
       s.efficiency = 0.0;
@@ -242,11 +247,12 @@ std::string markdown_tables(const StudyConfig& c,
     }
   };
   s << "\nEfficiency eta = (c - c_random) / (c_full - c_random) [%] at the same tau_c "
-       "(± from the standard error of c alone).\n\n";
+       "(± propagated from the standard errors of c, c_random and c_full).\n\n";
   efficiency_table(false);
   s << "\nEfficiency with c_min fixed at the steady straight glide, eta_glide = (c - c_glide) / "
        "(c_full - c_glide) [%], c_glide = "
-    << fmt("%.4f", glide_climb(c)) << " m/s (± from the standard error of c alone).\n\n";
+    << fmt("%.4f", glide_climb(c))
+    << " m/s (± propagated from the standard errors of c and c_full).\n\n";
   efficiency_table(true);
   return s.str();
 }

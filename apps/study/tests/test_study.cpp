@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "soaring/study/study.hpp"
@@ -389,19 +390,37 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("efficiency formula: eta = (c - c_random) / (c_full - c_random), SE from c's only") {
+TEST_CASE("efficiency formula: eta = (c - c_random) / (c_full - c_random), SE propagated") {
   CHECK(efficiency(-0.8, -0.8, 0.2) == 0.0);
   CHECK(efficiency(0.2, -0.8, 0.2) == 1.0);
   CHECK(efficiency(-0.3, -0.8, 0.2) == doctest::Approx(0.5));
   CHECK(efficiency(-1.0, -0.8, 0.2) == doctest::Approx(-0.2));  // worse than random
   CHECK(efficiency(0.7, -0.8, 0.2) == doctest::Approx(1.5));    // better than full
-  CHECK(efficiency_se(0.05, -0.8, 0.2) == doctest::Approx(0.05));
-  CHECK(efficiency_se(0.05, 0.2, -0.3) == doctest::Approx(0.1));
+  // Exact bounds: the SE of c scaled by 1 / |c_max - c_min|.
+  CHECK(efficiency_se(-0.3, 0.05, -0.8, 0.0, 0.2, 0.0) == doctest::Approx(0.05));
+  CHECK(efficiency_se(0.0, 0.05, 0.2, 0.0, -0.3, 0.0) == doctest::Approx(0.1));
+  // Oracle: first-order propagation with the gradient of efficiency() taken
+  // by central differences (step 1e-6: truncation O(h^2 eta'') ~ 1e-12,
+  // rounding ~ 1e-10 relative), so the analytic derivatives are checked.
+  for (const auto& [c, lo, hi] : {std::tuple{-0.3, -0.8, 0.2}, std::tuple{0.4, -0.7, 0.9},
+                                  std::tuple{-1.0, -0.6, 0.1}, std::tuple{0.5, 0.2, -0.3}}) {
+    const double se[3] = {0.03, 0.04, 0.06}, h = 1e-6;
+    const double g[3] = {
+        (efficiency(c + h, lo, hi) - efficiency(c - h, lo, hi)) / (2 * h),
+        (efficiency(c, lo + h, hi) - efficiency(c, lo - h, hi)) / (2 * h),
+        (efficiency(c, lo, hi + h) - efficiency(c, lo, hi - h)) / (2 * h)};
+    const double expected = std::sqrt(g[0] * g[0] * se[0] * se[0] + g[1] * g[1] * se[1] * se[1] +
+                                      g[2] * g[2] * se[2] * se[2]);
+    CAPTURE(c);
+    CHECK(efficiency_se(c, se[0], lo, se[1], hi, se[2]) ==
+          doctest::Approx(expected).epsilon(1e-8));
+  }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(std::isnan(efficiency(0.1, 0.2, 0.2)));  // c_max = c_min
   CHECK(std::isnan(efficiency(0.1, nan, 0.2)));  // no random glider
   CHECK(std::isnan(efficiency(0.1, 0.2, nan)));  // no full-information glider
-  CHECK(std::isnan(efficiency_se(0.01, 0.2, 0.2)));
+  CHECK(std::isnan(efficiency_se(0.1, 0.01, 0.2, 0.0, 0.2, 0.0)));
+  CHECK(std::isnan(efficiency_se(0.1, 0.01, -0.2, nan, 0.2, 0.0)));  // one random glider
 }
 
 TEST_CASE(
@@ -460,7 +479,11 @@ TEST_CASE(
     } else {
       REQUIRE(s.configuration.kind == "partial");
       CHECK(s.efficiency == doctest::Approx(s.configuration.t_m == 2.0 ? 0.25 : 0.5));
-      CHECK(s.efficiency_se == doctest::Approx(se / 1.2));
+      // Every cell has the same SE, so the propagated SE is
+      // se sqrt(1 + (1 - eta)^2 + eta^2) / (c_full - c_random).
+      const double eta = s.configuration.t_m == 2.0 ? 0.25 : 0.5;
+      CHECK(s.efficiency_se ==
+            doctest::Approx(se * std::sqrt(1 + (1 - eta) * (1 - eta) + eta * eta) / 1.2));
     }
   }
   // summary.csv: header with units, one row per configuration in order.
@@ -491,10 +514,12 @@ TEST_CASE(
             s3 + " |"));
   CHECK(has("| frozen | -0.700 ± " + s3 + " | -0.400 ± " + s3 + " | -0.100 ± " + s3 +
             " | 0.500 ± " + s3 + " |"));
-  std::snprintf(cell, sizeof cell, "%.1f", 100.0 * se / 1.2);
+  std::snprintf(cell, sizeof cell, "%.1f", 100.0 * se * std::sqrt(1.625) / 1.2);
   const std::string e1 = cell;
-  CHECK(has("| 16 s | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
-  CHECK(has("| frozen | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e1 + " | 100 |"));
+  std::snprintf(cell, sizeof cell, "%.1f", 100.0 * se * std::sqrt(1.5) / 1.2);
+  const std::string e2 = cell;
+  CHECK(has("| 16 s | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e2 + " | 100 |"));
+  CHECK(has("| frozen | 0 | 25.0 ± " + e1 + " | 50.0 ± " + e2 + " | 100 |"));
   // The second efficiency: c_min the steady straight glide, -0.6645 m/s
   // for the paper's glider (docs/model.md#check-values).
   const double glide = glide_climb(c);
@@ -506,11 +531,13 @@ TEST_CASE(
     if (s.configuration.kind == "full")
       CHECK(std::isnan(s.efficiency_glide_se));
     else
-      CHECK(s.efficiency_glide_se == doctest::Approx(s.climb_se / (full - glide)));
+      CHECK(s.efficiency_glide_se ==
+            doctest::Approx(std::hypot(s.climb_se, s.efficiency_glide * se) / (full - glide)));
   }
   // Its table: the random column is not 0 by definition here.
-  std::snprintf(cell, sizeof cell, "%.1f ± %.1f", 100.0 * (-0.8 - glide) / (0.4 - glide),
-                100.0 * se / (0.4 - glide));
+  const double eta_random = (-0.8 - glide) / (0.4 - glide);
+  std::snprintf(cell, sizeof cell, "%.1f ± %.1f", 100.0 * eta_random,
+                100.0 * std::hypot(se, eta_random * se) / (0.4 - glide));
   CHECK(tables.find("| 16 s | " + std::string(cell) + " |") != std::string::npos);
   CHECK(tables.find("c_glide = -0.6645 m/s") != std::string::npos);
   // Frozen is the last row even if listed first.

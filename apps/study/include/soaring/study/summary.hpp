@@ -24,8 +24,14 @@ namespace soaring::study {
 // air (m/s, negative): -0.6645 m/s for the paper's glider (c_L = 1,
 // c_D = 1/15, v_c = 10 m/s); for the sailplane, at its start c_L.
 [[nodiscard]] double glide_climb(const StudyConfig& c);
-// Its standard error from c's alone (c_min and c_max taken as exact).
-[[nodiscard]] double efficiency_se(double c_se, double c_min, double c_max) noexcept;
+// Its standard error, propagated to first order from the standard errors of
+// the three means, taken as independent (they are means over different
+// gliders; that those of one field share it is not accounted for):
+//   se^2 = (c_se^2 + (1 - eta)^2 c_min_se^2 + eta^2 c_max_se^2) / (c_max - c_min)^2.
+// An exact bound (the steady glide) has c_min_se = 0. NaN if any input is
+// NaN or c_max = c_min.
+[[nodiscard]] double efficiency_se(double c, double c_se, double c_min, double c_min_se,
+                                   double c_max, double c_max_se) noexcept;
 
 struct ConfigurationSummary {
   StudyConfiguration configuration;
@@ -33,11 +39,13 @@ struct ConfigurationSummary {
   double climb = 0.0;       // mean climb rate, m/s
   double climb_se = 0.0;    // SD over the gliders / sqrt(count) (NaN for one glider)
   double efficiency = 0.0;  // fraction; NaN if random or full is missing
-  // From climb_se only; NaN for random and full (0 and 1 by definition).
+  // Propagated from the SEs of c, c_random and c_full (efficiency_se); NaN
+  // for random and full (0 and 1 by definition).
   double efficiency_se = 0.0;
   // The second definition, with c_min the steady straight glide
-  // (glide_climb): (c - c_glide) / (c_full - c_glide); its SE from climb_se
-  // (NaN for full, 1 by definition).
+  // (glide_climb): (c - c_glide) / (c_full - c_glide); its SE propagated
+  // from climb_se and c_full's (c_glide is exact; NaN for full, 1 by
+  // definition).
   double efficiency_glide = 0.0;
   double efficiency_glide_se = 0.0;
   double energy_gain = 0.0;                      // mean energy-height gain rate, m/s
