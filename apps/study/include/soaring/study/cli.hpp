@@ -475,9 +475,10 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
     std::fputs(tables.c_str(), stdout);
     std::fflush(stdout);
     say("wrote " + (config.out / "summary.csv").string() +
-        ", gliders.csv, tables.md, config.toml; "
-        "time series in " +
-        task_dir(config).string() + "/<task>.series.csv");
+        ", gliders.csv, tables.md, config.toml; " +
+        (config.series ? "time series in " + task_dir(config).string() + "/<task>.series.csv"
+                       : "per-glider results in " + task_dir(config).string() +
+                             "/<task>.csv (no time series: series = false)"));
   } catch (const std::exception& e) {
     say(std::string("building the summary failed: ") + e.what());
     return exit_failure;
