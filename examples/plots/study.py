@@ -5,8 +5,10 @@ usage: study.py <study out dir> <figures dir> [--prefix NAME]
 writes, when the sweep holds the data for them:
   <prefix>_altitude.png   mean altitude against time per memory (and the random
                           and full-information gliders) in the frozen field
-  <prefix>_climb.png      climb rate and efficiency against t_m per tau_c, with
-                          the random and full-information bounds (+- 1 SE)
+  <prefix>_climb.png      one column per tau_c: climb rate against t_m with the
+                          random and full-information climb rates as bands
+                          (+- 1 SE), and both efficiencies (c_min the random
+                          glider, and the steady glide) against t_m
   <prefix>_energy.png     the three energy components (drag, updraft, gust, in
                           m/s) by tau_c for one memory (t_m = 20 s, M = 40, if run)
   <prefix>_topviews.png   top views (100 m x 100 m) of partial-information
@@ -39,7 +41,8 @@ def read_summary(out):
         r["tau"] = float("inf") if r["tau_c_s"] in ("inf", "frozen") else float(r["tau_c_s"])
         r["t_m"] = float(r["t_m_s"]) if r["t_m_s"] else 0.0
         for k in ("climb_mps", "climb_se_mps", "efficiency", "efficiency_se", "energy_gain_mps",
-                  "drag_mps", "updraft_mps", "gust_mps"):
+                  "drag_mps", "updraft_mps", "gust_mps", "efficiency_glide",
+                  "efficiency_glide_se"):
             r[k] = float(r[k]) if r.get(k, "") not in ("", None) else float("nan")
     return rows
 
@@ -94,36 +97,48 @@ def altitude_figure(out, figs, prefix):
 
 
 def climb_figure(rows, figs, prefix):
+    """One column per tau_c: the climb rate (top) and the efficiency (bottom)
+    against t_m, with the random and full-information climb rates as bands
+    (mean +- 1 SE) and, below, both efficiencies (c_min random; c_min the
+    steady glide, when summary.csv has it)."""
     taus = sorted({r["tau"] for r in rows})
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    if not taus:
+        return False
+    fig, axes = plt.subplots(2, len(taus), figsize=(3.2 * len(taus) + 1.0, 6.4), squeeze=False,
+                             sharex=True, sharey="row", constrained_layout=True)
     for i, tau in enumerate(taus):
-        color = f"C{i}"
+        top, bottom = axes[0][i], axes[1][i]
         part = sorted((r for r in rows if r["tau"] == tau and r["kind"] == "partial"),
                       key=lambda r: r["t_m"])
         bounds = {r["kind"]: r for r in rows if r["tau"] == tau and r["kind"] != "partial"}
-        if part:
-            tm = [r["t_m"] for r in part]
-            axes[0].errorbar(tm, [r["climb_mps"] for r in part], [r["climb_se_mps"] for r in part],
-                             fmt="o-", color=color, capsize=3, label=tau_label(tau))
-            eff = [100 * r["efficiency"] for r in part]
-            if any(np.isfinite(eff)):  # needs the random and full columns
-                axes[1].errorbar(tm, eff, [100 * r["efficiency_se"] for r in part], fmt="o-",
-                                 color=color, capsize=3, label=tau_label(tau))
-        for kind, style in (("random", ":"), ("full", "--")):
+        for kind, color in (("random", "0.5"), ("full", "C0")):
             if kind in bounds:
                 b = bounds[kind]
-                axes[0].axhline(b["climb_mps"], color=color, ls=style, lw=1)
-    axes[0].plot([], [], "k:", label="random (dotted)")
-    axes[0].plot([], [], "k--", label="full information (dashed)")
-    axes[0].set_xlabel("memory $t_m$ [s]")
-    axes[0].set_ylabel("climb rate [m/s] ($\\pm$ SE)")
-    axes[0].axhline(0.0, color="grey", lw=0.5)
-    axes[0].legend(fontsize=8)
-    axes[1].set_xlabel("memory $t_m$ [s]")
-    axes[1].set_ylabel("efficiency $\\eta$ [%]")
-    axes[1].axhline(0.0, color="grey", lw=0.5)
-    axes[1].axhline(100.0, color="grey", lw=0.5)
-    axes[1].legend(fontsize=8)
+                c, se = b["climb_mps"], b["climb_se_mps"]
+                top.axhspan(c - se, c + se, color=color, alpha=0.25, lw=0,
+                            label=f"{label(kind, 0)} ($\\pm$ SE)")
+                top.axhline(c, color=color, lw=1)
+        if part:
+            tm = [r["t_m"] for r in part]
+            top.errorbar(tm, [r["climb_mps"] for r in part], [r["climb_se_mps"] for r in part],
+                         fmt="o-", color="C3", capsize=3, label="partial information")
+            eff = np.array([100 * r["efficiency"] for r in part])
+            if np.isfinite(eff).any():  # needs the random and full columns
+                bottom.errorbar(tm, eff, [100 * r["efficiency_se"] for r in part], fmt="o-",
+                                color="C3", capsize=3, label="$c_{min}$: random glider")
+            glide = np.array([100 * r["efficiency_glide"] for r in part])
+            if np.isfinite(glide).any():
+                bottom.errorbar(tm, glide, [100 * r["efficiency_glide_se"] for r in part],
+                                fmt="s--", color="C1", mfc="none", capsize=3,
+                                label="$c_{min}$: steady glide")
+        top.axhline(0.0, color="k", lw=0.5)
+        top.set_title(tau_label(tau))
+        bottom.axhspan(0.0, 100.0, color="0.9", lw=0)
+        bottom.set_xlabel("memory $t_m$ [s]")
+    axes[0][0].set_ylabel("climb rate [m/s] ($\\pm$ SE)")
+    axes[1][0].set_ylabel("efficiency $\\eta$ [%] ($\\pm$ SE)")
+    axes[0][-1].legend(fontsize=7, loc="center right")
+    axes[1][-1].legend(fontsize=7, loc="lower right")
     fig.savefig(os.path.join(figs, f"{prefix}_climb.png"), dpi=130, bbox_inches="tight")
     return True
 
