@@ -370,7 +370,16 @@ TEST_CASE("predictor, kernel and flight parameters reject bad values by name") {
         (void)GaussianProcess<SquaredExponentialKernel>(SquaredExponentialKernel{1.0, 1.0, s2});
       },
       "GaussianProcess kernel.variance()", [](double& s, double v) { s = v; }, {1e-6, 1.0},
-      {0.0, nan_, inf_});
+      {0.0});
+  // A kernel with a validate() is checked first: SquaredExponentialKernel
+  // allows sigma2 = 0 (above), not a NaN or infinite one.
+  member<double, double>(
+      cases, 1.0,
+      [](const double& s2) {
+        (void)GaussianProcess<SquaredExponentialKernel>(SquaredExponentialKernel{1.0, 1.0, s2});
+      },
+      "SquaredExponentialKernel.sigma2", [](double& s, double v) { s = v; }, {},
+      {nan_, inf_, -1.0});
 
   using FI = FullInformationParams;
   const auto full = [](const FI& p) { p.validate(); };
