@@ -16,15 +16,14 @@ own SE over the gliders. Rows without finished tasks are skipped; a cell is
 marked with the number of pairs when it has fewer than the baseline.
 Markdown on stdout (and into --out).
 """
-import csv
-import glob
 import math
 import os
-import re
 import sys
 from collections import defaultdict
 
-ID = re.compile(r"^(frozen|tau([0-9.eE+-]+))_([a-z][a-z0-9-]*)(?:_tm([0-9.eE+-]+))?_f([0-9]+)$")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from claims import read_tasks  # noqa: E402  (the task files' reader, shared)
+
 BASE_KIND = {"full-scalar": "full", "partial-lattice": "partial", "partial-se": "partial"}
 # Row order and labels of the table (the others follow alphabetically).
 ROWS = [
@@ -43,22 +42,11 @@ ROWS = [
 
 
 def read_gliders(out):
-    """{(tau, kind, t_m, field, glider): climb} from out/tasks/<id>.csv."""
-    result = {}
-    for path in glob.glob(os.path.join(out, "tasks", "*.csv")):
-        name = os.path.basename(path)[:-4]
-        m = ID.match(name)
-        if not m or name.endswith(".series"):
-            continue
-        tau = math.inf if m.group(1) == "frozen" else float(m.group(2))
-        kind = m.group(3)
-        t_m = float(m.group(4)) if m.group(4) else 0.0
-        field = int(m.group(5))
-        with open(path) as f:
-            for row in csv.DictReader(f):
-                result[(tau, BASE_KIND.get(kind, kind), t_m, field, int(row["glider"]))] = \
-                    float(row["climb_mps"])
-    return result
+    """{(tau, kind, t_m, field, glider): climb} from out/tasks/<id>.csv (claims.read_tasks),
+    with full-scalar and partial-lattice named as the kinds they are paired with."""
+    return {(tau, BASE_KIND.get(kind, kind), t_m, field, glider): v["climb_mps"]
+            for (tau, kind, t_m), gliders in read_tasks(out).items()
+            for (field, glider), v in gliders.items()}
 
 
 def mean_se(values):
