@@ -138,6 +138,24 @@ add_test(NAME study.resume_from_committed_field_update
     "-DARGS=${_study_em_arg}" "-DWORK_DIR=${_study_work}/clone_field_update" -P "${_study_script}")
 set_tests_properties(study.resume_from_committed_field_update PROPERTIES LABELS study TIMEOUT 300)
 
+# (a5) --status: finished and remaining tasks of a stopped sweep, nothing
+# written, another configuration refused.
+add_test(NAME study.status
+  COMMAND "${CMAKE_COMMAND}" -DMODE=status "-DSTUDY=$<TARGET_FILE:study>"
+    "-DARGS=${_study_tiny_arg}" "-DWORK_DIR=${_study_work}/status" -P "${_study_script}")
+set_tests_properties(study.status PROPERTIES LABELS study TIMEOUT 300)
+
+# (a6) The committed sweeps of docs/results/queue.txt: each one is resumable
+# by today's program on a fresh clone, and each finished one's committed
+# summary and tables are what its committed task files give.
+if(EXISTS "${PROJECT_SOURCE_DIR}/docs/results/queue.txt")
+  add_test(NAME study.committed_results
+    COMMAND "${CMAKE_COMMAND}" -DMODE=committed "-DSTUDY=$<TARGET_FILE:study>" "-DARGS="
+      "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DQUEUE=${PROJECT_SOURCE_DIR}/docs/results/queue.txt"
+      "-DWORK_DIR=${_study_work}/committed" -P "${_study_script}")
+  set_tests_properties(study.committed_results PROPERTIES LABELS study TIMEOUT 300)
+endif()
+
 # (b) With MPI: 2 ranks give the 1-process files byte for byte (also after a
 # --stop-after / --resume cycle under MPI).
 find_package(MPI QUIET COMPONENTS CXX)

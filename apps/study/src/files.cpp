@@ -188,6 +188,30 @@ std::vector<std::string> key_lines(const std::string& text) {
 }
 }  // namespace
 
+void check_recorded_config(const StudyConfig& c) {
+  namespace fs = std::filesystem;
+  const std::string out = c.out.string();
+  const fs::path recorded = c.out / "config.toml";
+  if (!fs::exists(recorded))
+    return;
+  std::ifstream f(recorded);
+  std::stringstream text;
+  text << f.rdbuf();
+  const auto was = key_lines(text.str()), is = key_lines(to_toml(c));
+  if (was == is)
+    return;
+  std::string what = "a different number of keys";
+  for (std::size_t i = 0; i < std::min(was.size(), is.size()); ++i)
+    if (was[i] != is[i]) {
+      what = "recorded '" + was[i] + "', now '" + is[i] + "'";
+      break;
+    }
+  detail::throw_invalid("resume", out,
+                        "an output directory of the same configuration (" + what +
+                            "): use the recorded configuration (--config " + recorded.string() +
+                            ") or another --out");
+}
+
 std::vector<Task> prepare_output(const StudyConfig& c, bool resume) {
   namespace fs = std::filesystem;
   const std::string out = c.out.string();
@@ -217,27 +241,9 @@ std::vector<Task> prepare_output(const StudyConfig& c, bool resume) {
     detail::throw_invalid("out", out,
                           "a directory without finished tasks: it holds results already; use "
                           "--resume to continue that run, or another --out");
-  const fs::path recorded = c.out / "config.toml";
-  const std::string now = to_toml(c);
-  if (resume && fs::exists(recorded)) {
-    std::ifstream f(recorded);
-    std::stringstream text;
-    text << f.rdbuf();
-    const auto was = key_lines(text.str()), is = key_lines(now);
-    if (was != is) {
-      std::string what = "a different number of keys";
-      for (std::size_t i = 0; i < std::min(was.size(), is.size()); ++i)
-        if (was[i] != is[i]) {
-          what = "recorded '" + was[i] + "', now '" + is[i] + "'";
-          break;
-        }
-      detail::throw_invalid("resume", out,
-                            "an output directory of the same configuration (" + what +
-                                "): use the recorded configuration (--config " + recorded.string() +
-                                ") or another --out");
-    }
-  }
-  write_file_atomically(recorded, now);
+  if (resume)
+    check_recorded_config(c);
+  write_file_atomically(c.out / "config.toml", to_toml(c));
   const fs::path log = task_dir(c) / "runs.log";
   if (!fs::exists(log))
     write_file_atomically(log, std::string(runs_header) + "\n");

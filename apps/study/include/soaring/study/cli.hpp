@@ -123,7 +123,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0;
   long long stop_after = 0;
   std::string out;
-  bool resume = false, dry_run = false;
+  bool resume = false, dry_run = false, status = false;
   app.add_option("--preset", preset,
                  "paper (default; the published text: 0.5 s decisions, depth 20, 10^4 playouts, bank 0 and "
                  "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
@@ -218,6 +218,11 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
                "print the tasks, the CPU time projected from a short calibration flight of "
                "each configuration on this machine, and the disk the outputs will take; then "
                "exit without writing to --out");
+  app.add_flag("--status", status,
+               "print how many tasks of this configuration are finished in --out and which "
+               "remain, after checking that --out records this configuration (as --resume "
+               "would); write nothing. Exit code 2 if --out holds another configuration")
+      ->excludes("--dry-run");
   auto* o_stop = app.add_option("--stop-after", stop_after_text,
                                 "exit with code 3 after finishing this many tasks (per process) "
                                 "while others remain: simulates an interruption (tests)");
@@ -358,6 +363,33 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   } catch (const soaring::invalid_argument& e) {
     say(e.what());
     return exit_config;
+  }
+
+  if (status) {  // nothing is written to --out
+    if (!ranks.root())
+      return 0;
+    try {
+      check_recorded_config(config);
+    } catch (const soaring::invalid_argument& e) {
+      say(e.what());
+      return exit_config;
+    }
+    const std::vector<StudyConfiguration> confs = configurations(config);
+    const std::vector<Task> all = tasks(config);
+    std::vector<int> done(confs.size(), 0);
+    std::size_t finished = 0;
+    for (const Task& t : all)
+      if (task_finished(config, t)) {
+        ++done[t.index / static_cast<std::size_t>(config.fields)];  // fields per configuration
+        ++finished;
+      }
+    std::printf("study --status: out = %s: %zu of %zu tasks finished, %zu to run\n",
+                config.out.string().c_str(), finished, all.size(), all.size() - finished);
+    for (std::size_t k = 0; k < confs.size(); ++k)
+      if (done[k] < config.fields)
+        std::printf("  %-22s %d of %d fields finished\n", confs[k].id().c_str(), done[k],
+                    config.fields);
+    return 0;
   }
 
   if (dry_run) {  // nothing is written to --out

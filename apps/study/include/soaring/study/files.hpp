@@ -58,6 +58,11 @@ void append_run_log(const StudyConfig& c, const Task& t, int rank, double second
 // not (threads, out) are comments.
 [[nodiscard]] std::string to_toml(const StudyConfig& c);
 
+// Throws soaring::invalid_argument naming "resume" if <out>/config.toml
+// exists and records a configuration whose keys (the lines that determine
+// the results) differ from c's; reads only.
+void check_recorded_config(const StudyConfig& c);
+
 // Everything about the output directory, before any task runs:
 //   - creates <out>/tasks and writes (and removes) a probe file in both
 //     directories (an unwritable --out is a configuration error);
