@@ -23,8 +23,8 @@
 #   -DMODE=dry     the sweep ARGS with --dry-run: exit 0, the task list and
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=status  the sweep ARGS stopped after 3 tasks: --status prints
-#       "3 of 16 tasks finished, 13 to run" and the unfinished configurations,
-#       and writes nothing; it exits 2 naming "resume" for another
+#       "3 of 16 tasks finished, 13 to run", the unfinished configurations and
+#       the logged wall time by kind (runs.log), and writes nothing; it exits 2 naming "resume" for another
 #       configuration, and reports 0 finished for a directory that does not
 #       exist (without creating it).
 #   -DMODE=committed  also SOURCE_DIR, QUEUE (ARGS unused)
@@ -430,7 +430,11 @@ elseif(MODE STREQUAL "status")
   run(status "${STUDY}" ${ARGS} --out "${B}" --status)
   expect_rc(status 0)
   foreach(_want IN ITEMS "3 of 16 tasks finished, 13 to run" "tau16_partial_tm2 +1 of 2 fields finished"
-                         "frozen_full +0 of 2 fields finished")
+                         "frozen_full +0 of 2 fields finished"
+                         "wall time of the task runs in tasks/runs.log: [0-9:]+ over 3 runs"
+                         "random +2 runs, [0-9:]+, mean [0-9]+ s per task; 2 to run"
+                         "partial +1 runs, [0-9:]+, mean [0-9]+ s per task; 7 to run"
+                         "to go at those means: [0-9:]+ and the tasks of kinds without a run yet: full")
     string(REGEX MATCH "${_want}" _at "${status_out}")
     if(NOT _at)
       message(FATAL_ERROR "--status output lacks '${_want}':\n${status_out}")
@@ -470,6 +474,15 @@ elseif(MODE STREQUAL "status")
   endif()
   run(both "${STUDY}" ${ARGS} --out "${B}" --status --dry-run)
   expect_rc(both 2)
+  # Lines of runs.log that do not parse, or name no task of this sweep, are
+  # not counted.
+  file(APPEND "${B}/tasks/runs.log" "a line without commas\ntau16_random_f0,0,soon\nother_task_f9,0,12.5\n")
+  run(torn "${STUDY}" ${ARGS} --out "${B}" --status)
+  expect_rc(torn 0)
+  string(FIND "${torn_out}" " over 3 runs" _at)
+  if(_at LESS 0)
+    message(FATAL_ERROR "--status counted lines of runs.log that are not runs:\n${torn_out}")
+  endif()
 elseif(MODE STREQUAL "committed")
   foreach(_v IN ITEMS SOURCE_DIR QUEUE)
     if(NOT DEFINED ${_v})

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -100,6 +101,29 @@ void append_run_log(const StudyConfig& c, const Task& t, int rank, double second
   std::fputs(line.c_str(), f);
   if (std::fclose(f) != 0)
     throw std::runtime_error("soaring: error while writing " + (task_dir(c) / "runs.log").string());
+}
+
+std::vector<RunRecord> read_run_log(const StudyConfig& c) {
+  std::vector<RunRecord> records;
+  std::ifstream f(task_dir(c) / "runs.log");
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto a = line.find(','), b = line.rfind(',');
+    if (a == std::string::npos || b == a)
+      continue;
+    RunRecord r;
+    r.task = line.substr(0, a);
+    const std::string rank = line.substr(a + 1, b - a - 1), wall = line.substr(b + 1);
+    char* end = nullptr;
+    r.rank = static_cast<int>(std::strtol(rank.c_str(), &end, 10));
+    if (rank.empty() || *end != '\0')
+      continue;  // the header, or a line that does not parse
+    r.wall_s = std::strtod(wall.c_str(), &end);
+    if (wall.empty() || *end != '\0' || !std::isfinite(r.wall_s))
+      continue;
+    records.push_back(std::move(r));
+  }
+  return records;
 }
 
 std::string to_toml(const StudyConfig& c) {

@@ -42,6 +42,7 @@
 #include <exception>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -76,6 +77,13 @@ inline std::string clock_text(double seconds) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
   return buf;
+}
+
+inline int total_tasks_left(const std::map<std::string, int>& to_run) {
+  int n = 0;
+  for (const auto& [kind, left] : to_run)
+    n += left;
+  return n;
 }
 
 }  // namespace cli_detail
@@ -389,6 +397,49 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
       if (done[k] < config.fields)
         std::printf("  %-22s %d of %d fields finished\n", confs[k].id().c_str(), done[k],
                     config.fields);
+    // Wall time by kind from runs.log (runs of this configuration's tasks
+    // only), and the time to go at each kind's mean.
+    std::map<std::string, std::string> kind_of;  // task id -> kind
+    std::map<std::string, int> to_run;
+    for (const Task& t : all) {
+      kind_of[t.id()] = t.configuration.kind;
+      if (!task_finished(config, t))
+        ++to_run[t.configuration.kind];
+    }
+    std::map<std::string, std::pair<int, double>> wall;  // kind -> runs, seconds
+    double total = 0.0;
+    int runs = 0;
+    for (const RunRecord& r : read_run_log(config)) {
+      const auto it = kind_of.find(r.task);
+      if (it == kind_of.end())
+        continue;
+      auto& w = wall[it->second];
+      ++w.first;
+      w.second += r.wall_s;
+      total += r.wall_s;
+      ++runs;
+    }
+    std::printf("wall time of the task runs in tasks/runs.log: %s over %d runs\n",
+                clock_text(total).c_str(), runs);
+    double to_go = 0.0;
+    std::string unknown;
+    for (const std::string& kind : config.kinds) {
+      const auto w = wall.find(kind);
+      const int left = to_run[kind];
+      if (w == wall.end()) {
+        if (left > 0)
+          unknown += " " + kind;
+        continue;
+      }
+      const double mean = w->second.second / w->second.first;
+      to_go += left * mean;
+      std::printf("  %-22s %d runs, %s, mean %.0f s per task; %d to run\n", kind.c_str(),
+                  w->second.first, clock_text(w->second.second).c_str(), mean, left);
+    }
+    if (total_tasks_left(to_run) > 0)
+      std::printf("to go at those means: %s%s\n", clock_text(to_go).c_str(),
+                  unknown.empty() ? ""
+                                  : (" and the tasks of kinds without a run yet:" + unknown).c_str());
     return 0;
   }
 

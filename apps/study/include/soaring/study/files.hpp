@@ -53,6 +53,15 @@ void write_task(const StudyConfig& c, const TaskResult& r);
 // line to a file opened for appending: lines of concurrent ranks do not mix).
 void append_run_log(const StudyConfig& c, const Task& t, int rank, double seconds);
 
+// The lines of <out>/tasks/runs.log: task id, rank, wall time [s]; the
+// header and lines that do not parse are skipped; none if there is no log.
+struct RunRecord {
+  std::string task;
+  int rank = 0;
+  double wall_s = 0.0;
+};
+[[nodiscard]] std::vector<RunRecord> read_run_log(const StudyConfig& c);
+
 // The effective configuration as TOML-style keys (readable by --config).
 // Lines that are not comments determine the results; run settings that do
 // not (threads, out) are comments.
