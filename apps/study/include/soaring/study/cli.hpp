@@ -79,13 +79,6 @@ inline std::string clock_text(double seconds) {
   return buf;
 }
 
-inline int total_tasks_left(const std::map<std::string, int>& to_run) {
-  int n = 0;
-  for (const auto& [kind, left] : to_run)
-    n += left;
-  return n;
-}
-
 }  // namespace cli_detail
 
 // The study program: parses the command line and the config file, runs the
@@ -386,11 +379,17 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
     const std::vector<Task> all = tasks(config);
     std::vector<int> done(confs.size(), 0);
     std::size_t finished = 0;
-    for (const Task& t : all)
+    std::map<std::string, std::string> kind_of;  // task id -> kind
+    std::map<std::string, int> to_run;           // kind -> unfinished tasks
+    for (const Task& t : all) {
+      kind_of[t.id()] = t.configuration.kind;
       if (task_finished(config, t)) {
         ++done[t.index / static_cast<std::size_t>(config.fields)];  // fields per configuration
         ++finished;
+      } else {
+        ++to_run[t.configuration.kind];
       }
+    }
     std::printf("study --status: out = %s: %zu of %zu tasks finished, %zu to run\n",
                 config.out.string().c_str(), finished, all.size(), all.size() - finished);
     for (std::size_t k = 0; k < confs.size(); ++k)
@@ -399,13 +398,6 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
                     config.fields);
     // Wall time by kind from runs.log (runs of this configuration's tasks
     // only), and the time to go at each kind's mean.
-    std::map<std::string, std::string> kind_of;  // task id -> kind
-    std::map<std::string, int> to_run;
-    for (const Task& t : all) {
-      kind_of[t.id()] = t.configuration.kind;
-      if (!task_finished(config, t))
-        ++to_run[t.configuration.kind];
-    }
     std::map<std::string, std::pair<int, double>> wall;  // kind -> runs, seconds
     double total = 0.0;
     int runs = 0;
@@ -436,7 +428,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
       std::printf("  %-22s %d runs, %s, mean %.0f s per task; %d to run\n", kind.c_str(),
                   w->second.first, clock_text(w->second.second).c_str(), mean, left);
     }
-    if (total_tasks_left(to_run) > 0)
+    if (finished < all.size())
       std::printf("to go at those means: %s%s\n", clock_text(to_go).c_str(),
                   unknown.empty() ? ""
                                   : (" and the tasks of kinds without a run yet:" + unknown).c_str());
