@@ -11,10 +11,12 @@ gliders flown in both of (row - baseline), with its standard error SD / sqrt(n)
 of those paired differences: the same fields and starts (the same seed, field
 and glider index), so the field-to-field scatter shared by both cancels. The
 kinds full-scalar and partial-lattice are compared with full and partial.
-Also printed: the cell's baseline value and the row's value, each with its
-own SE over the gliders. Rows without finished tasks are skipped; a cell is
-marked with the number of pairs when it has fewer than the baseline.
-Markdown on stdout (and into --out).
+The first row of that table is the baseline's own climb rate. A second
+table gives every row's own climb rate per cell (mean ± SE over its
+gliders), from which a reader sees whether a change moves a conclusion (a
+sign, an ordering) and not only a number. Rows without finished tasks are
+skipped; a cell is marked with the number of pairs (or gliders) when it has
+fewer than the baseline. Markdown on stdout (and into --out).
 """
 import math
 import os
@@ -91,13 +93,22 @@ def main(argv):
     names = [r for r, _ in ROWS] + sorted(
         d for d in os.listdir(root)
         if os.path.isdir(os.path.join(root, d)) and d != baseline_name and d not in labels)
-    lines = ["| row | " + " | ".join(cell_name(*c) for c in cells) + " |",
-             "| --- |" + " ---: |" * len(cells)]
+    header = ["| row | " + " | ".join(cell_name(*c) for c in cells) + " |",
+              "| --- |" + " ---: |" * len(cells)]
     by_cell = defaultdict(list)
     for k, v in base.items():
         by_cell[k[:3]].append(v)
-    lines.append("| baseline (m/s) | " + " | ".join(
-        "{:+.3f} ± {:.3f}".format(*mean_se(by_cell[c])) for c in cells) + " |")
+
+    def entry(values, c):
+        if not values:
+            return ""
+        m, se = mean_se(values)
+        mark = "" if len(values) == len(by_cell[c]) else f" (n = {len(values)})"
+        return f"{m:+.3f} ± {se:.3f}{mark}"
+
+    base_line = "| baseline | " + " | ".join(entry(by_cell[c], c) for c in cells) + " |"
+    changes = header[:] + [base_line.replace("| baseline |", "| baseline (m/s) |", 1)]
+    absolute = header[:] + [base_line]
     for name in names:
         path = os.path.join(root, name)
         if not os.path.isdir(path):
@@ -105,17 +116,17 @@ def main(argv):
         row = read_gliders(path)
         if not row:
             continue
-        entries = []
-        for c in cells:
-            pairs = [row[k] - base[k] for k in base if k[:3] == c and k in row]
-            if not pairs:
-                entries.append("")
-                continue
-            m, se = mean_se(pairs)
-            mark = "" if len(pairs) == len(by_cell[c]) else f" (n = {len(pairs)})"
-            entries.append(f"{m:+.3f} ± {se:.3f}{mark}")
-        lines.append(f"| {labels.get(name, name)} | " + " | ".join(entries) + " |")
-    text = "\n".join(lines) + "\n"
+        label = labels.get(name, name)
+        changes.append(f"| {label} | " + " | ".join(
+            entry([row[k] - base[k] for k in base if k[:3] == c and k in row], c)
+            for c in cells) + " |")
+        absolute.append(f"| {label} | " + " | ".join(
+            entry([v for k, v in row.items() if k[:3] == c], c) for c in cells) + " |")
+    text = ("Change of the climb rate against the baseline [m/s], mean ± SE of the "
+            "paired differences (the baseline row: its climb rate):\n\n"
+            + "\n".join(changes)
+            + "\n\nClimb rate of each row [m/s], mean ± SE over its gliders:\n\n"
+            + "\n".join(absolute) + "\n")
     sys.stdout.write(text)
     if out_file:
         with open(out_file, "w") as f:

@@ -130,10 +130,13 @@ def test_ablation_table_is_the_paired_change(tmp_path, capsys):
     # full-scalar is paired with the baseline's full.
     _write(tmp_path / "full-scalar", 16.0, "full-scalar", 0.0, 0, list(base[(16.0, "full", 0.0)][0] - 1.0))
     assert ablation.main([str(tmp_path)]) == 0
-    lines = capsys.readouterr().out.splitlines()
-    header = [c.strip() for c in lines[0].strip("|").split("|")]
-    rows = {r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]]
-            for r in lines[2:]}
+    # Two markdown tables: the paired changes, then each row's own climb rate.
+    tables = [[line for line in block.splitlines() if line.startswith("|")]
+              for block in capsys.readouterr().out.split("\n\n") if block.startswith("|")]
+    assert len(tables) == 2
+    header = [c.strip() for c in tables[0][0].strip("|").split("|")]
+    rows, own = ({r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]]
+                  for r in t[2:]} for t in tables)
     n32 = rows["N = 32"]
     i = header.index("tau 16, partial 10 s") - 1
     d = shift.ravel()
@@ -142,6 +145,12 @@ def test_ablation_table_is_the_paired_change(tmp_path, capsys):
     assert n32[header.index("frozen, random") - 1] == ""  # not run in that row
     full = header.index("tau 16, full") - 1
     assert rows["full information: ScalarDecay"][full] == "-1.000 ± 0.000 (n = 10)"
+    # The second table: the row's own mean and SE over its gliders, not the change.
+    v = (base[(16.0, "partial", 10.0)] + shift).ravel()
+    assert own["N = 32"][i] == f"{v.mean():+.3f} ± {v.std(ddof=1) / math.sqrt(v.size):.3f}"
+    b = base[(16.0, "partial", 10.0)].ravel()
+    assert own["baseline"][i] == f"{b.mean():+.3f} ± {b.std(ddof=1) / math.sqrt(b.size):.3f}"
+    assert own["full information: ScalarDecay"][full].endswith("(n = 10)")
 
 
 def test_claims_reads_a_real_sweep_as_the_study_summarises_it(tmp_path):
