@@ -204,7 +204,9 @@ set(_study_bad_cases
   "tree_policy_unknown_in_config|tree-policy|CONFIG=tree-policy = flt-min"
   "field_update_unknown|field-update|--field-update|milstein"
   "field_update_unknown_in_config|field-update|CONFIG=field-update = euler"
-  "field_update_tau_too_short|field-update|--field-update|euler-maruyama|--tau-c|16,0.3")
+  "field_update_tau_too_short|field-update|--field-update|euler-maruyama|--tau-c|16,0.3"
+  "planner_seed_negative|planner-seed|--planner-seed|-1"
+  "planner_seed_not_integer_in_config|planner-seed|CONFIG=planner-seed = 2.5")
 foreach(_case IN LISTS _study_bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(POP_FRONT _parts _name _key)

@@ -36,7 +36,7 @@ struct SquaredExponentialPartial {
     using Gp = GaussianProcess<SquaredExponentialKernel>;
     for (int g = 0; g < task.count(); ++g)
       task.add(MctsPilot<Gp, D>(Gp(kernel, gp_params), task.dynamics(), task.config().planner,
-                                task.field_seed(), task.next()));
+                                task.planner_seed(), task.next()));
   }
 };
 

@@ -29,6 +29,7 @@ from claims import read_tasks  # noqa: E402  (the task files' reader, shared)
 BASE_KIND = {"full-scalar": "full", "partial-lattice": "partial", "partial-se": "partial"}
 # Row order and labels of the table (the others follow alphabetically).
 ROWS = [
+    ("replay", "replay: other planner noise"),
     ("reference", "preset reference"),
     ("playouts2000", "2000 playouts"),
     ("full-scalar", "full information: ScalarDecay"),

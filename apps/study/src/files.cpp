@@ -159,6 +159,8 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "reuse-subtree = true\n";
   if (!c.series)
     planner_keys += "series = false\n";
+  if (c.planner_seed)
+    planner_keys += "planner-seed = " + std::to_string(*c.planner_seed) + "\n";
   // The wind's update only when not the exact default (the same reason).
   std::string wind_keys;
   if (c.field_update != FieldUpdate::exact)

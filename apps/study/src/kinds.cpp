@@ -25,7 +25,7 @@ struct RandomKind {
   template <Dynamics D>
   static void build(TaskGliders<D>& task) {
     for (int g = 0; g < task.count(); ++g)
-      task.add(RandomPilot<D>(task.dynamics(), task.field_seed(), task.next()));
+      task.add(RandomPilot<D>(task.dynamics(), task.planner_seed(), task.next()));
   }
 };
 
@@ -37,7 +37,7 @@ void add_partial_gliders(TaskGliders<D>& task, const K& table) {
   for (int g = 0; g < task.count(); ++g)
     task.add(MctsPilot<GaussianProcess<K>, D>(GaussianProcess<K>(table, gp_params),
                                               task.dynamics(), task.config().planner,
-                                              task.field_seed(), task.next()));
+                                              task.planner_seed(), task.next()));
 }
 
 struct PartialKind {
@@ -80,7 +80,7 @@ void add_full_gliders(TaskGliders<D>& task) {
   task.on_decision([&full](const FourierWind& f) { full.update(f); });
   for (int g = 0; g < task.count(); ++g)
     task.add(SharedMctsPilot<P, D>(full, task.dynamics(), task.config().planner,
-                                   task.field_seed(), task.next()));
+                                   task.planner_seed(), task.next()));
 }
 
 struct FullKind {

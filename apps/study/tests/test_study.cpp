@@ -907,6 +907,55 @@ TEST_CASE("study field-update: exact by default, recorded only when not; it move
   CHECK(frozen == 2);
 }
 
+TEST_CASE("study planner-seed: other planner noise over the same fields and starts") {
+  StudyConfig c = tiny();
+  c.kinds = {"random", "partial", "full"};
+  c.memory = {2.0};
+  // Deeper than tiny()'s 4: with 40 playouts a depth-4 tree is nearly all
+  // stored nodes (39 of them fill three levels), so its few random moves rarely
+  // change a decision; at depth 8 the completions carry most of each score.
+  c.planner.depth = 8;
+  c.validate();
+  // Unset by default, and then not in config.toml (earlier runs resume).
+  CHECK_FALSE(c.planner_seed.has_value());
+  CHECK(to_toml(c).find("planner-seed") == std::string::npos);
+  StudyConfig same = c;  // planner-seed = seed: the planners' seed is unchanged
+  same.planner_seed = c.seed;
+  StudyConfig other = c;
+  other.planner_seed = 7;
+  CHECK(to_toml(other).find("\nplanner-seed = 7\n") != std::string::npos);
+  int compared = 0;
+  for (const Task& t : tasks(c)) {
+    if (t.field != 1 || !std::isinf(t.configuration.tau_c))
+      continue;
+    CAPTURE(t.id());
+    const TaskResult a = run_task(c, t);
+    const TaskResult b = run_task(same, t);
+    const TaskResult d = run_task(other, t);
+    // The identity: the same planner seed flies the same bits.
+    CHECK(a.gliders == b.gliders);
+    REQUIRE(a.tracks.size() == d.tracks.size());
+    bool differs = false;
+    for (std::size_t g = 0; g < a.tracks.size(); ++g) {
+      // The same start and the same field under it (the first row, before any
+      // decision has moved the glider apart)...
+      const FlightRow& x = a.tracks[g].front();
+      const FlightRow& y = d.tracks[g].front();
+      CHECK(x.x == y.x);
+      CHECK(x.y == y.y);
+      CHECK(x.z == y.z);
+      CHECK(x.wz == y.wz);
+      // ...and other decisions after it (a bank somewhere along the path).
+      REQUIRE(a.tracks[g].size() == d.tracks[g].size());
+      for (std::size_t r = 0; r < a.tracks[g].size(); ++r)
+        differs = differs || a.tracks[g][r].bank != d.tracks[g][r].bank;
+    }
+    CHECK(differs);
+    ++compared;
+  }
+  CHECK(compared == 3);  // random, partial t_m = 2 s, full
+}
+
 TEST_CASE("study run_task flies the configured dynamics") {
   // The same task flown by gliders and by sailplanes: the sailplane's
   // records hold its c_L levels and it flies 2-3 times faster (start at

@@ -120,7 +120,8 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   std::vector<std::string> tau_list, memory_list, kind_list;
   // Integer keys are read as text and converted by parse_integer, which
   // rejects "1e3", "10.0" and values beyond the integer's range by name.
-  std::string fields, gliders, n, playouts, depth, threads, batch, seed, stop_after_text;
+  std::string fields, gliders, n, playouts, depth, threads, batch, seed, planner_seed,
+      stop_after_text;
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0;
   long long stop_after = 0;
   std::string out;
@@ -206,6 +207,10 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
                                   "(<id>.series.csv); false: only the per-glider results, for "
                                   "large sweeps (the same rates and tables)");
   auto* o_seed = app.add_option("--seed", seed, "seed of fields, starts and planners (default 1)");
+  auto* o_planner_seed = app.add_option(
+      "--planner-seed", planner_seed,
+      "seed of the planners' and random pilots' noise only (default: --seed); the fields and "
+      "starts stay those of --seed: a replay with other planner noise");
   auto* o_record =
       app.add_option("--record-interval", record_interval,
                      "seconds between recorded rows (time series and fit; default 0.5)");
@@ -228,7 +233,8 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
                                 "exit with code 3 after finishing this many tasks (per process) "
                                 "while others remain: simulates an interruption (tests)");
 
-  for (CLI::Option* o : {o_fields, o_gliders, o_n, o_playouts, o_depth, o_batch, o_seed, o_threads,
+  for (CLI::Option* o : {o_fields, o_gliders, o_n, o_playouts, o_depth, o_batch, o_seed,
+                         o_planner_seed, o_threads,
                          o_stop})
     o->type_name("INT");
 
@@ -341,6 +347,9 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
     if (o_seed->count())
       config.seed = static_cast<std::uint64_t>(
           parse_integer("seed", seed, 0, std::numeric_limits<long long>::max()));
+    if (o_planner_seed->count())
+      config.planner_seed = static_cast<std::uint64_t>(parse_integer(
+          "planner-seed", planner_seed, 0, std::numeric_limits<long long>::max()));
     if (o_choice->count())
       config.planner.choice = parse_choice(choice);
     if (o_tree_policy->count())

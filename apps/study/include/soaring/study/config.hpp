@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -65,6 +66,12 @@ struct StudyConfig {
   int n = 64;               // Fourier modes per axis
   double sigma = 1.0;       // per-component RMS wind [m/s]
   std::uint64_t seed = 1;
+  // Key planner-seed: when set, the seed of the planners' and random
+  // pilots' noise (playout moves, tree-policy draws, random moves) instead of
+  // `seed`; the fields and the starts stay those of `seed`. A replay of a
+  // sweep with other planner noise (its paired differences measure what that
+  // noise alone moves). Unset: `seed`, as before the key.
+  std::optional<std::uint64_t> planner_seed;
   int threads = 0;  // OpenMP threads, 0: OpenMP's default (results do not depend on it)
   std::filesystem::path out = "study_out";
   // Key series: write each task's time series (<id>.series.csv, ~1 MB per

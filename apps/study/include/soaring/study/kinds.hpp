@@ -93,7 +93,11 @@ class TaskGliders {
         dynamics_(dynamics),
         flight_(flight),
         held_(held),
-        field_seed_(soaring::study::field_seed(config.seed, static_cast<std::uint64_t>(task.field))) {}
+        field_seed_(soaring::study::field_seed(config.seed, static_cast<std::uint64_t>(task.field))),
+        planner_seed_(config.planner_seed
+                          ? soaring::study::field_seed(*config.planner_seed,
+                                                       static_cast<std::uint64_t>(task.field))
+                          : field_seed_) {}
   TaskGliders(const TaskGliders&) = delete;
   TaskGliders& operator=(const TaskGliders&) = delete;
 
@@ -107,9 +111,12 @@ class TaskGliders {
   // The field the gliders fly (at the start of the flight).
   [[nodiscard]] const FourierWind& wind() const noexcept { return wind_; }
   [[nodiscard]] const D& dynamics() const noexcept { return dynamics_; }
-  // The seed of this field's planners and policies: glider g's planner is
-  // keyed by (field_seed(), g), as every built-in kind does.
+  // The seed of this field's wind and starts.
   [[nodiscard]] std::uint64_t field_seed() const noexcept { return field_seed_; }
+  // The seed of this field's planners and policies: glider g's planner is
+  // keyed by (planner_seed(), g), as every built-in kind does. It is
+  // field_seed() unless the key planner-seed is set.
+  [[nodiscard]] std::uint64_t planner_seed() const noexcept { return planner_seed_; }
   // Gliders to add (the key `gliders`) and gliders added so far.
   [[nodiscard]] int count() const noexcept { return config_.gliders; }
   [[nodiscard]] int added() const noexcept { return static_cast<int>(flight_.size()); }
@@ -152,6 +159,7 @@ class TaskGliders {
   TaskFlight<D>& flight_;
   std::vector<std::shared_ptr<void>>& held_;  // outlives flight_
   std::uint64_t field_seed_;
+  std::uint64_t planner_seed_;
 };
 
 // A registered kind.

@@ -7,7 +7,8 @@
 // tau_c, kind and memory, so every glider kind flies the same flows (and the
 // initial modes are the same for every tau_c). Glider g of field k starts from
 // initial_state(dynamics, box, field_seed, g, initial) whatever its kind; its
-// policy or planner is keyed by (field_seed, g).
+// policy or planner is keyed by (planner seed, g): the field's seed, or with
+// the key planner-seed P, field_seed(P, k).
 
 #include <cstddef>
 #include <cstdint>
