@@ -91,7 +91,7 @@ def main(argv):
     cells = sorted({k[:3] for k in base}, key=lambda c: (not math.isinf(c[0]), c[0],
                                                          c[1] != "random", c[1] == "full", c[2]))
     labels = dict(ROWS)
-    names = [r for r, _ in ROWS] + sorted(
+    names = [r for r, _ in ROWS if r != baseline_name] + sorted(
         d for d in os.listdir(root)
         if os.path.isdir(os.path.join(root, d)) and d != baseline_name and d not in labels)
     header = ["| row | " + " | ".join(cell_name(*c) for c in cells) + " |",
@@ -107,9 +107,9 @@ def main(argv):
         mark = "" if len(values) == len(by_cell[c]) else f" (n = {len(values)})"
         return f"{m:+.3f} ± {se:.3f}{mark}"
 
-    base_line = "| baseline | " + " | ".join(entry(by_cell[c], c) for c in cells) + " |"
-    changes = header[:] + [base_line.replace("| baseline |", "| baseline (m/s) |", 1)]
-    absolute = header[:] + [base_line]
+    base_cells = " | ".join(entry(by_cell[c], c) for c in cells) + " |"
+    changes = header + [f"| baseline (m/s) | {base_cells}"]
+    absolute = header + [f"| baseline | {base_cells}"]
     for name in names:
         path = os.path.join(root, name)
         if not os.path.isdir(path):
