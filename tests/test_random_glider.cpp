@@ -33,6 +33,54 @@ TEST_CASE("climb_rate is the least-squares slope inside the window") {
   CHECK_THROWS_AS(climb_rate(t, short_z, 0.0, 1.0), soaring::invalid_argument);
 }
 
+TEST_CASE("climb_rate rounds as written on every build: one FMA per product") {
+  // The bits of a fitted climb rate are compared across builds and machines
+  // (committed task files continued elsewhere), so the fit does not leave
+  // the fusing of its products to the compiler (core/arithmetic.hpp). The
+  // oracle is the same sums written with std::fma, on 16 series (a sinking,
+  // wobbling glider). Fused and unfused sums give different slopes in the
+  // last bits for about a third of them, which the last check confirms: a fit
+  // that rounded its products first would fail the first check there.
+  int differ = 0;
+  for (int k = 1; k <= 16; ++k) {
+    std::vector<double> t, z;
+    for (int i = 0; i <= 1000; ++i) {
+      t.push_back(0.5 * i);
+      z.push_back(300.0 - 0.83 * (0.5 * i) + 7.1 * std::sin((1.0 + 0.01 * k) * i));
+    }
+    double n = 0.0, mt = 0.0, mz = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= 200.0 && t[i] <= 500.0) {
+        n += 1.0;
+        mt += t[i];
+        mz += z[i];
+      }
+    mt /= n;
+    mz /= n;
+    double stz = 0.0, stt = 0.0, stz2 = 0.0, stt2 = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= 200.0 && t[i] <= 500.0) {
+        const double dt = t[i] - mt;
+        stz = std::fma(dt, z[i] - mz, stz);
+        stt = std::fma(dt, dt, stt);
+        stz2 += detail::rounded_product(dt, z[i] - mz);
+        stt2 += detail::rounded_product(dt, dt);
+      }
+    CAPTURE(k);
+    CHECK(climb_rate(t, z, 200.0, 500.0) == stz / stt);
+    differ += stz2 / stt2 != stz / stt ? 1 : 0;
+  }
+  CHECK(differ > 0);
+}
+
+TEST_CASE("rounded_product is never fused into the addition it feeds") {
+  // (1 + 2^-30)^2 = 1 + 2^-29 + 2^-60: rounded to double it is 1 + 2^-29,
+  // so adding -1 gives exactly 2^-29; one FMA would keep the 2^-60.
+  const double a = 1.0 + std::ldexp(1.0, -30);
+  CHECK(detail::rounded_product(a, a) + -1.0 == std::ldexp(1.0, -29));
+  CHECK(std::fma(a, a, -1.0) == std::ldexp(1.0, -29) + std::ldexp(1.0, -60));
+}
+
 TEST_CASE("allowed moves stay inside the bank limit") {
   CHECK(allowed_moves(0, 4).count == 3);
   CHECK(allowed_moves(4, 4).count == 2);

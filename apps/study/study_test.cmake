@@ -24,7 +24,8 @@
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=status  the sweep ARGS stopped after 3 tasks: --status prints
 #       "3 of 16 tasks finished, 13 to run", the unfinished configurations and
-#       the logged wall time by kind (runs.log), and writes nothing; it exits 2 naming "resume" for another
+#       the logged wall time by kind (a runs.log of known times: medians and
+#       the time to go at them), and writes nothing; it exits 2 naming "resume" for another
 #       configuration, and reports 0 finished for a directory that does not
 #       exist (without creating it).
 #   -DMODE=committed  also SOURCE_DIR, QUEUE (ARGS unused)
@@ -436,15 +437,23 @@ elseif(MODE STREQUAL "status")
   set(B "${WORK_DIR}/stopped")
   run(stopped "${STUDY}" ${ARGS} --out "${B}" --stop-after 3)
   expect_rc(stopped 3)
+  # The run log replaced by known wall times: random 10, 30 and 1000 s (a
+  # run beside other work), partial 100 s, and a task of another
+  # configuration, which is not counted. Medians 30 and 100 s, so the time
+  # to go is 2 x 30 + 7 x 100 = 760 s = 0:12:40 (at the means it would be
+  # 2 x 347 + 700 = 1393 s).
+  file(WRITE "${B}/tasks/runs.log"
+       "task,rank,wall_s\ntau16_random_f0,0,10\ntau16_random_f1,0,1000\n"
+       "tau16_random_f0,0,30\ntau16_partial_tm2_f0,0,100\ntau99_random_f0,0,5000\n")
   dir_hashes("${B}" _hash_before)
   run(status "${STUDY}" ${ARGS} --out "${B}" --status)
   expect_rc(status 0)
   foreach(_want IN ITEMS "3 of 16 tasks finished, 13 to run" "tau16_partial_tm2 +1 of 2 fields finished"
                          "frozen_full +0 of 2 fields finished"
-                         "wall time of the task runs in tasks/runs.log: [0-9:]+ over 3 runs"
-                         "random +2 runs, [0-9:]+, mean [0-9]+ s per task; 2 to run"
-                         "partial +1 runs, [0-9:]+, mean [0-9]+ s per task; 7 to run"
-                         "to go at those means: [0-9:]+ and the tasks of kinds without a run yet: full")
+                         "wall time of the task runs in tasks/runs.log: 0:19:00 over 4 runs"
+                         "random +3 runs, 0:17:20, median 30 s, mean 347 s per task; 2 to run"
+                         "partial +1 runs, 0:01:40, median 100 s, mean 100 s per task; 7 to run"
+                         "to go at those medians: 0:12:40 and the tasks of kinds without a run yet: full")
     expect_output(status out "${_want}")
   endforeach()
   # tau16_random is finished (both fields): not listed.
@@ -478,7 +487,7 @@ elseif(MODE STREQUAL "status")
   file(APPEND "${B}/tasks/runs.log" "a line without commas\ntau16_random_f0,0,soon\nother_task_f9,0,12.5\n")
   run(torn "${STUDY}" ${ARGS} --out "${B}" --status)
   expect_rc(torn 0)
-  expect_output(torn out " over 3 runs")
+  expect_output(torn out " over 4 runs")
 elseif(MODE STREQUAL "committed")
   require_defined(SOURCE_DIR QUEUE)
   file(STRINGS "${QUEUE}" _lines REGEX "^[^#]")

@@ -2,6 +2,7 @@
 // soaring: gliders harvesting energy from transient turbulence.
 // Umbrella header: includes every public component.
 
+#include "soaring/core/arithmetic.hpp"
 #include "soaring/core/errors.hpp"
 #include "soaring/core/random.hpp"
 #include "soaring/core/scales.hpp"

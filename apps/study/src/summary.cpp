@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "soaring/core/arithmetic.hpp"
 #include "soaring/core/errors.hpp"
 #include "soaring/dynamics/sailplane.hpp"
 #include "soaring/sim/csv.hpp"
@@ -79,9 +80,12 @@ std::vector<ConfigurationSummary> summarize(
     s.drag = drag / count;
     s.updraft = up / count;
     s.gust = gust / count;
+    // The squares rounded before they are summed (never fused into an FMA,
+    // as in the release builds that wrote the committed summaries), whatever
+    // the build: the same standard error everywhere (core/arithmetic.hpp).
     double ss = 0;
     for (const GliderResult* r : g)
-      ss += (r->climb - s.climb) * (r->climb - s.climb);
+      ss += detail::rounded_product(r->climb - s.climb, r->climb - s.climb);
     s.climb_se = g.size() >= 2 ? std::sqrt(ss / (count - 1.0)) / std::sqrt(count)
                                : std::numeric_limits<double>::quiet_NaN();
     out.push_back(s);

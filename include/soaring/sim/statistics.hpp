@@ -25,11 +25,16 @@ inline double climb_rate(std::span<const double> t, std::span<const double> z, d
   detail::require(n >= 2.0, "climb_rate window samples", n, "at least 2 samples in [t0, t1]");
   mt /= n;
   mz /= n;
+  // Each product added with one rounding (an explicit FMA, as the compiler
+  // fused them in the release builds that computed the committed results),
+  // whatever the build and the target: the same bits everywhere
+  // (core/arithmetic.hpp).
   double stz = 0.0, stt = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i)
     if (t[i] >= t0 && t[i] <= t1) {
-      stz += (t[i] - mt) * (z[i] - mz);
-      stt += (t[i] - mt) * (t[i] - mt);
+      const double dt = t[i] - mt;
+      stz = std::fma(dt, z[i] - mz, stz);
+      stt = std::fma(dt, dt, stt);
     }
   detail::require(stt > 0.0, "climb_rate window times", stt, "at least two distinct times");
   return stz / stt;

@@ -34,6 +34,7 @@
 #include <soaring/study/ranks.hpp>
 #include <soaring/study/study.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -68,6 +69,14 @@ inline std::string kinds_text() {
          k.description + "\n";
   }
   return s;
+}
+
+// The median of a non-empty list (the mean of the middle two for an even
+// count).
+inline double median(std::vector<double> v) {
+  const std::size_t n = v.size();
+  std::sort(v.begin(), v.end());
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 inline std::string clock_text(double seconds) {
@@ -406,17 +415,17 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
         std::printf("  %-22s %d of %d fields finished\n", confs[k].id().c_str(), done[k],
                     config.fields);
     // Wall time by kind from runs.log (runs of this configuration's tasks
-    // only), and the time to go at each kind's mean.
-    std::map<std::string, std::pair<int, double>> wall;  // kind -> runs, seconds
+    // only), and the time to go at each kind's median: a run that shared
+    // the machine with other work takes several times its quiet time, and
+    // the median is not pulled up by a few such runs as the mean is.
+    std::map<std::string, std::vector<double>> wall;  // kind -> seconds of each run
     double total = 0.0;
     int runs = 0;
     for (const RunRecord& r : read_run_log(config)) {
       const auto it = kind_of.find(r.task);
       if (it == kind_of.end())
         continue;
-      auto& w = wall[it->second];
-      ++w.first;
-      w.second += r.wall_s;
+      wall[it->second].push_back(r.wall_s);
       total += r.wall_s;
       ++runs;
     }
@@ -432,13 +441,18 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
           unknown += " " + kind;
         continue;
       }
-      const double mean = w->second.second / w->second.first;
-      to_go += left * mean;
-      std::printf("  %-22s %d runs, %s, mean %.0f s per task; %d to run\n", kind.c_str(),
-                  w->second.first, clock_text(w->second.second).c_str(), mean, left);
+      const std::vector<double>& s = w->second;
+      double sum = 0.0;
+      for (const double x : s)
+        sum += x;
+      const double med = median(s);
+      to_go += left * med;
+      std::printf("  %-22s %zu runs, %s, median %.0f s, mean %.0f s per task; %d to run\n",
+                  kind.c_str(), s.size(), clock_text(sum).c_str(), med,
+                  sum / static_cast<double>(s.size()), left);
     }
     if (finished < all.size())
-      std::printf("to go at those means: %s%s\n", clock_text(to_go).c_str(),
+      std::printf("to go at those medians: %s%s\n", clock_text(to_go).c_str(),
                   unknown.empty() ? ""
                                   : (" and the tasks of kinds without a run yet:" + unknown).c_str());
     return 0;
