@@ -92,10 +92,7 @@ void same_decisions(const P& predictor, const GliderState& start, double t, doub
     CHECK(a.nodes == b.nodes);
     for (int c = 0; c < a.children; ++c) {
       CHECK(a.visits[c] == b.visits[c]);
-      if (value_tol == 0.0)
-        CHECK(a.values[c] == b.values[c]);
-      else
-        CHECK(std::abs(a.values[c] - b.values[c]) <= value_tol);
+      CHECK(std::abs(a.values[c] - b.values[c]) <= value_tol);
     }
     glider.apply(s, a.move);
     s.position += s.velocity * 0.5;
@@ -162,22 +159,33 @@ TEST_CASE("plans equal predict(t, x) at their times") {
 }
 
 TEST_CASE("a planner decides the same through a predictor's plan and the generic adaptor") {
+  // Where the plan computes what predict(t, x) computes (no information, a
+  // known field, full information, a GP without a table), the moves and
+  // visit counts are required equal and the children's mean values equal to
+  // 1e-12 v_c^2, not bit for bit: the two planners are separate
+  // instantiations, and GCC fuses multiply-adds into FMAs differently in
+  // them depending on inlining and the CPU (core/arithmetic.hpp). Measured:
+  // bit-equal on an AMD EPYC; in the dev build on an Intel Xeon (Skylake),
+  // the no-information planner's values differ by up to 3.3e-16 (a few
+  // ulps of values ~0.7). A plan that predicted another wind would move
+  // them by far more than 1e-12.
+  constexpr double rounding = 1e-12;
   Scene sc;
-  SUBCASE("no information") { same_decisions(NoInformation{}, sc.state, sc.t, 0.0); }
+  SUBCASE("no information") { same_decisions(NoInformation{}, sc.state, sc.t, rounding); }
   SUBCASE("known steady field") {
     const Thermal thermal{ThermalParams{}};
     same_decisions(KnownWind<Thermal>(thermal), GliderState{{3.0, 2.0, 10.0}, {1.0, 0.0, 0.0}, 0.0},
-                   0.0, 0.0);
+                   0.0, rounding);
   }
   SUBCASE("full information") {
     const FullInformation<FourierWind, ModeDecay> full(sc.wind);
-    same_decisions(full, sc.state, sc.t, 0.0);
+    same_decisions(full, sc.state, sc.t, rounding);
   }
-  SUBCASE("Gaussian process, squared-exponential kernel (bit for bit)") {
+  SUBCASE("Gaussian process, squared-exponential kernel") {
     GaussianProcess<SquaredExponentialKernel> gp(SquaredExponentialKernel{5.0, 20.0, 0.01},
                                                  GpParams{});
     sc.sample(gp);
-    same_decisions(gp, sc.state, sc.t, 0.0);
+    same_decisions(gp, sc.state, sc.t, rounding);
   }
   SUBCASE("Gaussian process, tabulated Kolmogorov kernel") {
     // Winds equal to ~1e-13 (above): scores of 20 segments differ by far
