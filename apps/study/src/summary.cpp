@@ -84,8 +84,10 @@ std::vector<ConfigurationSummary> summarize(
     // as in the release builds that wrote the committed summaries), whatever
     // the build: the same standard error everywhere (core/arithmetic.hpp).
     double ss = 0;
-    for (const GliderResult* r : g)
-      ss += detail::rounded_product(r->climb - s.climb, r->climb - s.climb);
+    for (const GliderResult* r : g) {
+      const double d = r->climb - s.climb;
+      ss += detail::rounded_product(d, d);
+    }
     s.climb_se = g.size() >= 2 ? std::sqrt(ss / (count - 1.0)) / std::sqrt(count)
                                : std::numeric_limits<double>::quiet_NaN();
     out.push_back(s);
