@@ -12,8 +12,16 @@ set(_DOCTEST_DISCOVER_TESTS_SCRIPT "${PROJECT_SOURCE_DIR}/cmake/soaringDoctestAd
 
 file(GLOB soaring_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 
-add_executable(soaring_tests main.cpp ${soaring_test_sources})
-target_link_libraries(soaring_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
+# The doctest main (its implementation, ~15 s to compile) is compiled once and
+# linked into every doctest executable: soaring_tests, soaring_long_tests and
+# apps/study's soaring_study_tests.
+add_library(soaring_doctest_main OBJECT main.cpp)
+target_link_libraries(soaring_doctest_main PUBLIC doctest::doctest PRIVATE soaring_dev_flags)
+target_compile_features(soaring_doctest_main PRIVATE cxx_std_20)
+
+add_executable(soaring_tests ${soaring_test_sources})
+target_link_libraries(soaring_tests PRIVATE soaring_doctest_main soaring::soaring doctest::doctest
+  soaring_dev_flags)
 
 doctest_discover_tests(soaring_tests
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
@@ -24,8 +32,9 @@ doctest_discover_tests(soaring_tests
 # SOARING_BUILD_LONG_TESTS=OFF skips building them (the asan preset).
 option(SOARING_BUILD_LONG_TESTS "Build the long tests (label long)" ON)
 if(SOARING_BUILD_LONG_TESTS)
-  add_executable(soaring_long_tests main.cpp long/woodbury_slides.cpp)
-  target_link_libraries(soaring_long_tests PRIVATE soaring::soaring doctest::doctest soaring_dev_flags)
+  add_executable(soaring_long_tests long/woodbury_slides.cpp)
+  target_link_libraries(soaring_long_tests PRIVATE soaring_doctest_main soaring::soaring
+    doctest::doctest soaring_dev_flags)
   doctest_discover_tests(soaring_long_tests
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     TEST_PREFIX "long."

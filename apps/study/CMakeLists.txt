@@ -22,10 +22,11 @@ if(SOARING_BUILD_TESTS)
   find_package(doctest REQUIRED)
   include(doctest)
   set(_DOCTEST_DISCOVER_TESTS_SCRIPT "${PROJECT_SOURCE_DIR}/cmake/soaringDoctestAddTests.cmake")
-  add_executable(soaring_study_tests "${PROJECT_SOURCE_DIR}/tests/main.cpp" tests/test_study.cpp
-    tests/test_kinds.cpp)
+  add_executable(soaring_study_tests tests/test_study.cpp tests/test_kinds.cpp)
   target_include_directories(soaring_study_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
-  target_link_libraries(soaring_study_tests PRIVATE soaring::study doctest::doctest soaring_dev_flags)
+  # soaring_doctest_main: the doctest main of tests/CMakeLists.txt, compiled once.
+  target_link_libraries(soaring_study_tests PRIVATE soaring_doctest_main soaring::study
+    doctest::doctest soaring_dev_flags)
   doctest_discover_tests(soaring_study_tests
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     PROPERTIES LABELS unit)

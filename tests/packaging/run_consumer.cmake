@@ -4,7 +4,9 @@
 #         [-DCXX_COMPILER=...] [-DMAKE_PROGRAM=...] [-DEXTRA_PREFIX_PATH=a|b] \
 #         -P run_consumer.cmake
 #
-# find_package:     configure soaring (tests/examples/benchmarks OFF), install
+# find_package:     configure soaring (tests, examples, benchmarks, the study
+#                   application and the Python module OFF: the header library
+#                   alone, which is what is installed), install
 #                   it into WORK_DIR/prefix, then configure, build and run the
 #                   consumer with CMAKE_PREFIX_PATH=WORK_DIR/prefix. Also checks
 #                   that the exported target carries no warning/-march flags.
@@ -62,6 +64,8 @@ if(MODE STREQUAL "find_package")
     -DSOARING_BUILD_TESTS=OFF
     -DSOARING_BUILD_EXAMPLES=OFF
     -DSOARING_BUILD_BENCHMARKS=OFF
+    -DSOARING_BUILD_APPS=OFF
+    -DSOARING_BUILD_PYTHON=OFF
     -DSOARING_INSTALL=ON)
   run("build soaring" "${CMAKE_COMMAND}" --build "${_soaring_build}" --config Release --parallel 2)
   run("install soaring" "${CMAKE_COMMAND}" --install "${_soaring_build}" --config Release --prefix "${_prefix}")
