@@ -20,6 +20,16 @@ target_link_libraries(soaring_doctest_main PUBLIC doctest::doctest PRIVATE soari
 target_compile_features(soaring_doctest_main PRIVATE cxx_std_20)
 
 add_executable(soaring_tests ${soaring_test_sources})
+# Unity build: the test files are compiled in batches of 5 per translation
+# unit, so soaring.hpp, Eigen and Boost are parsed, and the shared templates
+# instantiated, once per batch instead of once per file (CI time). Test files
+# must therefore not define clashing names in their anonymous namespaces:
+# shared helpers go in support.hpp. SOARING_UNITY_TESTS=OFF compiles one
+# file per unit (faster rebuilds while editing a single test file).
+option(SOARING_UNITY_TESTS "Compile tests/test_*.cpp as a unity build (batches of 5)" ON)
+if(SOARING_UNITY_TESTS)
+  set_target_properties(soaring_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
+endif()
 target_link_libraries(soaring_tests PRIVATE soaring_doctest_main soaring::soaring doctest::doctest
   soaring_dev_flags)
 

@@ -73,6 +73,17 @@ inline std::complex<double> full_sum(const soaring::FourierWind& w, int componen
   return s;
 }
 
+// One degree in radians.
+inline constexpr double deg = std::numbers::pi / 180.0;
+
+// Still air, as a wind function of (position, time).
+inline constexpr auto still_air = [](const soaring::Vec3&, double) { return soaring::Vec3{}; };
+
+// Level flight at (5, 5, 10) m, heading +x at unit airspeed, with the given bank.
+inline soaring::GliderState level_flight(double bank = 0.0) {
+  return soaring::GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, bank};
+}
+
 struct MeanSe {
   double mean = 0.0;
   double se = 0.0;  // standard error of the mean

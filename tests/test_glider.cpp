@@ -17,8 +17,8 @@ using namespace soaring;
 
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
-const auto still_air = [](const Vec3&, double) { return Vec3{}; };
+using test::deg;
+using test::still_air;
 
 struct SteadyFlight {
   double sink_mps;    // mean sink rate [m/s]

@@ -33,9 +33,7 @@ std::string thrown_parameter(const MctsParams& p) {
   return {};
 }
 
-GliderState level_flight(double bank = 0.0) {
-  return GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, bank};
-}
+using test::level_flight;
 
 // The uniform wind as a predictor (steady and known).
 using Uniform = KnownWind<UniformWind>;

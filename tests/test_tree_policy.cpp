@@ -16,6 +16,7 @@
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
 #include "soaring/wind/thermal.hpp"
+#include "support.hpp"
 
 using namespace soaring;
 
@@ -56,9 +57,7 @@ std::string name(TreePolicy p) {
   return p == TreePolicy::proportional ? "proportional" : "proportional_flt_min";
 }
 
-GliderState level_flight(double bank = 0.0) {
-  return GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, bank};
-}
+using test::level_flight;
 
 // A Mcts decision with the given policy (and batch), all else default.
 template <class P>
