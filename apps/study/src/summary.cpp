@@ -47,8 +47,11 @@ double efficiency_se(double c, double c_se, double c_min, double c_min_se, doubl
   if (std::isnan(eta) || std::isnan(c_se) || std::isnan(c_min_se) || std::isnan(c_max_se))
     return std::numeric_limits<double>::quiet_NaN();
   // d eta / dc = 1 / D, d eta / d c_min = -(1 - eta) / D, d eta / d c_max = -eta / D.
+  // The sum of squares with explicit fused steps, fma(e, e, fma(a, a, b b)):
+  // what GCC 12's release and dev builds contract a a + b b + e e to on FMA
+  // targets, now the same on every target and compiler (core/arithmetic.hpp).
   const double a = c_se, b = (1.0 - eta) * c_min_se, e = eta * c_max_se;
-  return std::sqrt(a * a + b * b + e * e) / std::abs(c_max - c_min);
+  return std::sqrt(std::fma(e, e, std::fma(a, a, b * b))) / std::abs(c_max - c_min);
 }
 
 std::vector<ConfigurationSummary> summarize(

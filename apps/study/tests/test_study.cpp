@@ -19,6 +19,7 @@
 #include <tuple>
 #include <vector>
 
+#include "soaring/core/arithmetic.hpp"
 #include "soaring/study/study.hpp"
 #include "support.hpp"
 
@@ -414,6 +415,21 @@ TEST_CASE("efficiency formula: eta = (c - c_random) / (c_full - c_random), SE pr
     CAPTURE(c);
     CHECK(efficiency_se(c, se[0], lo, se[1], hi, se[2]) ==
           doctest::Approx(expected).epsilon(1e-8));
+  }
+  {
+    // The rounding of the sum of squares is fixed, fma(e, e, fma(a, a, b b)),
+    // whatever the compiler would contract: at these inputs the two-rounding
+    // sum a a + b b + e e gives another last bit, so this is no tautology.
+    const double c = 0.10100000000000001, lo = -0.7, hi = 0.9;
+    const double a = 0.01001, eta = (c - lo) / (hi - lo);
+    const double b = (1.0 - eta) * 0.03, e = eta * 0.05;
+    const double fused = std::sqrt(std::fma(e, e, std::fma(a, a, b * b))) / std::abs(hi - lo);
+    const double separate =
+        std::sqrt(soaring::detail::rounded_product(a, a) + soaring::detail::rounded_product(b, b) +
+                  soaring::detail::rounded_product(e, e)) /
+        std::abs(hi - lo);
+    CHECK(fused != separate);
+    CHECK(efficiency_se(c, a, lo, 0.03, hi, 0.05) == fused);
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(std::isnan(efficiency(0.1, 0.2, 0.2)));  // c_max = c_min
