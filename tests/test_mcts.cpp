@@ -458,7 +458,7 @@ TEST_CASE("MCTS's expected gain approaches the exhaustive best path's score as p
   const Uniform uniform(air);
   const Thermal thermal{ThermalParams{}};
   const KnownWind<Thermal> known(thermal);
-  const GliderState banked{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 3 * step};
+  const GliderState banked = level_flight(3 * step);
   const GliderState near_thermal{{0.0, -3.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
   const auto gaps = [&](const auto& predictor, const GliderState& s, double c) {
     using P = std::remove_cvref_t<decltype(predictor)>;
@@ -547,7 +547,7 @@ TEST_CASE("the best path's planned gain is the gain flown along it") {
     CHECK(worst < 1e-12);
   };
   SUBCASE("uniform wind, 30 deg bank") {
-    run(air, uniform, GliderState{{5.0, 5.0, 10.0}, {1.0, 0.0, 0.0}, 3 * step}, 1e-4);
+    run(air, uniform, level_flight(3 * step), 1e-4);
   }
   SUBCASE("thermal 30 m to the left") {
     run(thermal, known, GliderState{{0.0, -3.0, 10.0}, {1.0, 0.0, 0.0}, 0.0}, 3e-3);

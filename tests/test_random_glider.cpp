@@ -124,7 +124,6 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
   const GliderParams params;
   const Glider glider(params);
   const NoInformation none;
-  const auto still = [](const Vec3&, double) { return Vec3{}; };
   std::vector<double> sinks;
   for (std::uint64_t g = 0; g < 100; ++g) {
     const RandomPolicy policy(glider, 17, g);
@@ -140,7 +139,7 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
       (void)none.predict(time, s.position);  // the random glider's (empty) belief
       policy.apply(s, policy.decide(s, k));
       for (int i = 0; i < params.steps_per_decision(); ++i) {
-        s = glider.step(s, time, 0.05, still);
+        s = glider.step(s, time, 0.05, test::still_air);
         time += 0.05;
       }
     }
