@@ -125,20 +125,27 @@ def climb_figure(rows, figs, prefix):
             eff = np.array([100 * r["efficiency"] for r in part])
             if np.isfinite(eff).any():  # needs the random and full columns
                 bottom.errorbar(tm, eff, [100 * r["efficiency_se"] for r in part], fmt="o-",
-                                color="C3", capsize=3, label="$c_{min}$: random glider")
+                                color="C3", capsize=3, label="$\\eta$, $c_{min}$: random glider")
             glide = np.array([100 * r["efficiency_glide"] for r in part])
             if np.isfinite(glide).any():
                 bottom.errorbar(tm, glide, [100 * r["efficiency_glide_se"] for r in part],
                                 fmt="s--", color="C1", mfc="none", capsize=3,
-                                label="$c_{min}$: steady glide")
+                                label="$\\eta$, $c_{min}$: steady glide")
         top.axhline(0.0, color="k", lw=0.5)
         top.set_title(tau_label(tau))
         bottom.axhspan(0.0, 100.0, color="0.9", lw=0)
         bottom.set_xlabel("memory $t_m$ [s]")
     axes[0][0].set_ylabel("climb rate [m/s] ($\\pm$ SE)")
     axes[1][0].set_ylabel("efficiency $\\eta$ [%] ($\\pm$ SE)")
-    axes[0][-1].legend(fontsize=7, loc="center right")
-    axes[1][-1].legend(fontsize=7, loc="lower right")
+    # One legend below the panels, so that it hides no data point whatever
+    # the climb rates are.
+    handles, labels = [], []
+    for ax in (axes[0][-1], axes[1][-1]):
+        h, lab = ax.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+               ncol=len(labels), frameon=False)
     fig.savefig(os.path.join(figs, f"{prefix}_climb.png"), dpi=130, bbox_inches="tight")
     return True
 
