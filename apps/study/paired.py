@@ -1,54 +1,76 @@
 #!/usr/bin/env python3
 """Paired comparison of two study runs over the same fields and starts.
 
-usage: paired.py <run A dir> <run B dir>
+usage: paired.py [--column NAME] <run A dir> <run B dir>
 
-Both directories are outputs of apps/study with the same configuration
-apart from the planner (same seed, fields, gliders, kinds). For every glider
-kind and memory present in both, prints the mean climb rate of A and of B,
-the mean and standard error of the per-glider difference B - A, and the
-difference in units of that standard error, as a Markdown table.
+Both directories are outputs of apps/study whose gliders fly the same fields
+from the same starts (same seed, fields and gliders per field), differing in
+one setting: the planner, the wind amplitude, ... For every glider kind and
+memory present in both, prints the mean of the column over the gliders of A
+and of B, their ratio B / A, the mean and standard error of the per-glider
+difference B - A, and the difference in units of that standard error, as a
+Markdown table.
+
+--column picks the per-glider quantity of gliders.csv to compare, in m/s:
+climb_mps (the default), energy_gain_mps, drag_mps, updraft_mps or gust_mps.
 """
 import csv
 import math
 import os
 import sys
 
+COLUMNS = ("climb_mps", "energy_gain_mps", "drag_mps", "updraft_mps", "gust_mps")
 
-def read(path):
+
+def read(path, column):
     rows = {}
     with open(os.path.join(path, "gliders.csv"), newline="") as f:
         for r in csv.DictReader(f):
             key = (r["tau_c_s"], r["kind"], r["t_m_s"], r["field"], r["glider"])
-            rows[key] = float(r["climb_mps"])
+            rows[key] = float(r[column])
     return rows
 
 
-def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    a, b = read(sys.argv[1]), read(sys.argv[2])
+def table(a, b, column):
+    """The Markdown table of the paired comparison of two runs' {key: value}."""
     common = sorted(set(a) & set(b))
     if not common:
         sys.exit("paired.py: the two runs share no glider")
     groups = {}
     for k in common:
         groups.setdefault(k[:3], []).append(k)
-    print("| tau_c | kind | t_m | gliders | climb A [m/s] | climb B [m/s] "
-          "| mean B - A [m/s] | SE of B - A | (B - A) / SE |")
-    print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    lines = [f"| tau_c | kind | t_m | gliders | {column} A | {column} B | B / A "
+             "| mean B - A [m/s] | SE of B - A | (B - A) / SE |",
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for (tau, kind, tm), keys in sorted(groups.items()):
         n = len(keys)
-        ca = [a[k] for k in keys]
-        cb = [b[k] for k in keys]
-        d = [y - x for x, y in zip(ca, cb)]
+        ma = sum(a[k] for k in keys) / n
+        mb = sum(b[k] for k in keys) / n
+        d = [b[k] - a[k] for k in keys]
         mean = sum(d) / n
         se = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1) / n) if n > 1 else float("nan")
         z = mean / se if se > 0 else float("nan")
+        ratio = mb / ma if ma != 0 else float("nan")
         tau_text = "frozen" if tau in ("inf", "frozen") else tau + " s"
-        print(f"| {tau_text} | {kind} | {tm} | {n} | {sum(ca) / n:.3f} | {sum(cb) / n:.3f} "
-              f"| {mean:+.3f} | {se:.3f} | {z:+.2f} |")
+        lines.append(f"| {tau_text} | {kind} | {tm} | {n} | {ma:.3f} | {mb:.3f} | {ratio:.2f} "
+                     f"| {mean:+.3f} | {se:.3f} | {z:+.2f} |")
+    return "\n".join(lines)
+
+
+def main(argv):
+    column = "climb_mps"
+    if len(argv) == 4 and argv[0] == "--column":
+        column, argv = argv[1], argv[2:]
+    if len(argv) != 2:
+        sys.exit(__doc__)
+    if column not in COLUMNS:
+        sys.exit(f"paired.py: --column is {column!r}; allowed: {', '.join(COLUMNS)}")
+    for run in argv:
+        if not os.path.isfile(os.path.join(run, "gliders.csv")):
+            sys.exit(f"paired.py: {run} has no gliders.csv (the study program writes it "
+                     "when the sweep has finished)")
+    print(table(read(argv[0], column), read(argv[1], column), column))
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

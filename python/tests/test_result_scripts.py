@@ -1,7 +1,8 @@
 """examples/plots/ablation.py and claims.py, the scripts that turn a sweep's
-task files into the ablation table and the checked claims: their numbers
-against NumPy on synthetic task files, their verdicts on data built to pass
-or fail a claim, and their reading of a real sweep against the study
+task files into the ablation table and the checked claims, and
+apps/study/paired.py, the paired comparison of two finished sweeps: their
+numbers against NumPy on synthetic task files, their verdicts on data built
+to pass or fail a claim, and their reading of a real sweep against the study
 program's own summary.csv."""
 
 import csv
@@ -18,8 +19,8 @@ SOURCE = os.environ.get("SOARING_SOURCE_DIR",
 HEADER = ["glider", "climb_mps", "energy_gain_mps", "drag_mps", "updraft_mps", "gust_mps"]
 
 
-def _load(name):
-    path = os.path.join(SOURCE, "examples", "plots", f"{name}.py")
+def _load(name, folder=("examples", "plots")):
+    path = os.path.join(SOURCE, *folder, f"{name}.py")
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -28,6 +29,7 @@ def _load(name):
 
 claims = _load("claims")
 ablation = _load("ablation")
+paired = _load("paired", ("apps", "study"))
 
 
 def _task_id(tau, kind, t_m, field):
@@ -151,6 +153,50 @@ def test_ablation_table_is_the_paired_change(tmp_path, capsys):
     b = base[(16.0, "partial", 10.0)].ravel()
     assert own["baseline"][i] == f"{b.mean():+.3f} ± {b.std(ddof=1) / math.sqrt(b.size):.3f}"
     assert own["full information: ScalarDecay"][full].endswith("(n = 10)")
+
+
+def _write_gliders(path, rows):
+    """A gliders.csv as the study program writes it, from (tau, kind, t_m, field,
+    glider, climb, updraft) tuples."""
+    os.makedirs(path, exist_ok=True)
+    with open(os.path.join(path, "gliders.csv"), "w") as f:
+        w = csv.writer(f)
+        w.writerow(["tau_c_s", "kind", "t_m_s", "memory", "field", "glider", "climb_mps",
+                    "energy_gain_mps", "drag_mps", "updraft_mps", "gust_mps"])
+        for tau, kind, t_m, field, glider, climb, updraft in rows:
+            w.writerow([tau, kind, t_m, int(2 * t_m), field, glider, repr(climb), repr(climb),
+                        repr(-0.8), repr(updraft), repr(0.1)])
+
+
+def test_paired_is_the_mean_and_se_of_per_glider_differences(tmp_path, capsys):
+    rng = np.random.default_rng(5)
+    keys = [(tau, kind, t_m, f, g) for tau, kind, t_m in (("16", "partial", "10"), ("inf", "full", "0"))
+            for f in range(2) for g in range(6)]
+    a = rng.normal(0.2, 0.3, len(keys))
+    b = a + rng.normal(-0.1, 0.05, len(keys))
+    ua, ub = rng.uniform(0.5, 1.5, len(keys)), rng.uniform(0.2, 0.8, len(keys))
+    _write_gliders(tmp_path / "a", [k + (x, u) for k, x, u in zip(keys, a, ua)])
+    # Run B lacks one glider of the frozen cell: only the gliders in both are paired.
+    _write_gliders(tmp_path / "b", [k + (x, u) for k, x, u in zip(keys[:-1], b, ub)])
+    for column, va, vb in (("climb_mps", a, b), ("updraft_mps", ua, ub)):
+        paired.main(["--column", column, str(tmp_path / "a"), str(tmp_path / "b")])
+        lines = capsys.readouterr().out.splitlines()
+        assert lines[0].split("|")[5].strip() == f"{column} A"
+        rows = {tuple(c.strip() for c in r.strip("|").split("|")[:2]): [c.strip() for c in r.strip("|").split("|")]
+                for r in lines[2:]}
+        assert set(rows) == {("16 s", "partial"), ("frozen", "full")}
+        for cell, sl in ((("16 s", "partial"), slice(0, 12)), (("frozen", "full"), slice(12, 23))):
+            x, y = va[sl], vb[sl]
+            d = y - x
+            se = d.std(ddof=1) / math.sqrt(d.size)
+            # Printed at 3 decimals (2 for the ratio and the z-score): compare at that rounding.
+            assert rows[cell][3:] == [str(d.size), f"{x.mean():.3f}", f"{y.mean():.3f}",
+                                      f"{y.mean() / x.mean():.2f}", f"{d.mean():+.3f}", f"{se:.3f}",
+                                      f"{d.mean() / se:+.2f}"]
+    with pytest.raises(SystemExit, match="allowed: climb_mps"):
+        paired.main(["--column", "climb", str(tmp_path / "a"), str(tmp_path / "b")])
+    with pytest.raises(SystemExit, match="has no gliders.csv"):
+        paired.main([str(tmp_path / "a"), str(tmp_path / "missing")])
 
 
 def test_claims_reads_a_real_sweep_as_the_study_summarises_it(tmp_path):
