@@ -14,21 +14,21 @@ Markdown table.
 --column picks the per-glider quantity of gliders.csv to compare, in m/s:
 climb_mps (the default), energy_gain_mps, drag_mps, updraft_mps or gust_mps.
 """
-import csv
 import math
 import os
 import sys
 
-COLUMNS = ("climb_mps", "energy_gain_mps", "drag_mps", "updraft_mps", "gust_mps")
+# gliders.csv's reader, its columns and the SE are those of the claims check.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "examples", "plots"))
+from claims import COLUMNS, _se, read_gliders_csv, tau_name  # noqa: E402
 
 
 def read(path, column):
-    rows = {}
-    with open(os.path.join(path, "gliders.csv"), newline="") as f:
-        for r in csv.DictReader(f):
-            key = (r["tau_c_s"], r["kind"], r["t_m_s"], r["field"], r["glider"])
-            rows[key] = float(r[column])
-    return rows
+    """{(tau, kind, t_m, field, glider): value of the column} from path/gliders.csv."""
+    return {cell + glider: values[column]
+            for cell, gliders in read_gliders_csv(os.path.join(path, "gliders.csv")).items()
+            for glider, values in gliders.items()}
 
 
 def table(a, b, column):
@@ -48,11 +48,10 @@ def table(a, b, column):
         mb = sum(b[k] for k in keys) / n
         d = [b[k] - a[k] for k in keys]
         mean = sum(d) / n
-        se = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1) / n) if n > 1 else float("nan")
+        se = _se(d)
         z = mean / se if se > 0 else float("nan")
         ratio = mb / ma if ma != 0 else float("nan")
-        tau_text = "frozen" if tau in ("inf", "frozen") else tau + " s"
-        lines.append(f"| {tau_text} | {kind} | {tm} | {n} | {ma:.3f} | {mb:.3f} | {ratio:.2f} "
+        lines.append(f"| {tau_name(tau)} | {kind} | {tm:g} | {n} | {ma:.3f} | {mb:.3f} | {ratio:.2f} "
                      f"| {mean:+.3f} | {se:.3f} | {z:+.2f} |")
     return "\n".join(lines)
 
