@@ -14,7 +14,6 @@ Markdown table.
 --column picks the per-glider quantity of gliders.csv to compare, in m/s:
 climb_mps (the default), energy_gain_mps, drag_mps, updraft_mps or gust_mps.
 """
-import math
 import os
 import sys
 
