@@ -23,7 +23,7 @@ void flight_second(benchmark::State& state, soaring::GustTerm gust) {
   fp.gust = gust;
   soaring::Flight<soaring::FourierWind, soaring::Glider, soaring::RandomPilot<soaring::Glider>> flight(wind, glider, fp);
   for (std::uint64_t i = 0; i < gliders; ++i)
-    flight.add(soaring::RandomPilot(glider, 5, i),
+    flight.add(soaring::RandomPilot<soaring::Glider>(glider, 5, i),
                soaring::initial_state(glider, wind.box_length(), 5, i));
   for (auto _ : state) flight.run(1.0);
   state.counters["simulated_s_per_s"] =

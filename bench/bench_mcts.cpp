@@ -54,13 +54,13 @@ const Scene& scene() {
   return s;
 }
 
-template <class P>
+template <class Seg = soaring::HeldWind<>, class P>
 void run_decisions(benchmark::State& state, const P& predictor, soaring::MctsParams params) {
   const Scene& sc = scene();
   const soaring::Glider glider;
-  soaring::Mcts<P> mcts(glider, params, 1, 0);
+  soaring::Mcts<P, soaring::Glider, soaring::Uct, Seg> mcts(glider, params, 1, 0);
   std::uint64_t k = 0;
-  soaring::MctsDecision d{};
+  soaring::Decision d{};
   for (auto _ : state) {
     d = mcts.decide(sc.state, predictor, sc.t, k++);
     benchmark::DoNotOptimize(d);
@@ -84,8 +84,7 @@ void BM_MctsDecisionGpFine(benchmark::State& state) {
   soaring::MctsParams p;
   p.playouts = static_cast<int>(state.range(0));
   p.segment_steps = 10;
-  p.wind_sampling = soaring::WindSampling::per_stage;
-  run_decisions(state, scene().gp, p);
+  run_decisions<soaring::PerStage>(state, scene().gp, p);
 }
 BENCHMARK(BM_MctsDecisionGpFine)->Arg(1000)->Unit(benchmark::kMillisecond);
 
@@ -115,22 +114,24 @@ namespace {
 // The same decisions with the planner's approximations: the segment flow map
 // (plan/segment_map.hpp) alone, and with the 10 m wind grid
 // (plan/wind_grid.hpp) as well.
+// The mapped segments, with the plan or the grid (wind_grid.spacing > 0).
+using Mapped = soaring::HeldWind<soaring::MappedFlow>;
+using MappedGrid = soaring::HeldWind<soaring::MappedFlow, soaring::GridLookup>;
 soaring::MctsParams mapped(int playouts, double grid = 0.0, int batch = 1) {
   soaring::MctsParams p;
   p.playouts = playouts;
-  p.segment_map = true;
   p.wind_grid.spacing = grid;
   p.batch = batch;
   return p;
 }
 
 void BM_MctsDecisionGpMap(benchmark::State& state) {
-  run_decisions(state, scene().gp, mapped(static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, scene().gp, mapped(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionGpMap)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionGpFast(benchmark::State& state) {
-  run_decisions(state, scene().gp, mapped(static_cast<int>(state.range(0)), 10.0));
+  run_decisions<MappedGrid>(state, scene().gp, mapped(static_cast<int>(state.range(0)), 10.0));
 }
 BENCHMARK(BM_MctsDecisionGpFast)->Arg(10000)->Unit(benchmark::kMillisecond);
 
@@ -140,34 +141,34 @@ const soaring::FullPredictor& full_predictor() {
 }
 
 void BM_MctsDecisionFullMap(benchmark::State& state) {
-  run_decisions(state, full_predictor(), mapped(static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, full_predictor(), mapped(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionFullMap)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionFullFast(benchmark::State& state) {
-  run_decisions(state, full_predictor(), mapped(static_cast<int>(state.range(0)), 10.0));
+  run_decisions<MappedGrid>(state, full_predictor(), mapped(static_cast<int>(state.range(0)), 10.0));
 }
 BENCHMARK(BM_MctsDecisionFullFast)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionNoInformationMap(benchmark::State& state) {
-  run_decisions(state, soaring::NoInformation{}, mapped(static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, soaring::NoInformation{}, mapped(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionNoInformationMap)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 // Batched playouts (MctsParams::batch): the argument is the batch, with the
 // segment map, 10^4 playouts.
 void BM_MctsDecisionNoInformationBatch(benchmark::State& state) {
-  run_decisions(state, soaring::NoInformation{}, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, soaring::NoInformation{}, mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionNoInformationBatch)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionFullBatch(benchmark::State& state) {
-  run_decisions(state, full_predictor(), mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, full_predictor(), mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionFullBatch)->Arg(8)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionGpBatch(benchmark::State& state) {
-  run_decisions(state, scene().gp, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped>(state, scene().gp, mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionGpBatch)->Arg(8)->Unit(benchmark::kMillisecond);
 

@@ -131,7 +131,8 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
   // keyed by playout and tree level): each planner's tables and grids are its own,
   // the full-information predictor is shared. 4 and 8 threads oversubscribe
   // a 2-core machine, which only changes the interleaving.
-  const auto fly = [](int threads, int variant) {
+  // The flight with the tree policy Tree for the MCTS gliders.
+  const auto fly_with = [&]<class Tree, class Seg>(int threads, int variant) {
     const bool fast = variant == 1;
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
@@ -142,25 +143,33 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     gp_params.memory = 10;
     MctsParams mp;
     mp.playouts = 300;
-    mp.segment_map = fast;
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
     mp.batch = fast || variant == 3 ? 8 : 1;
-    if (variant == 2) mp.tree_policy = TreePolicy::proportional;
-    if (variant == 3) mp.tree_policy = TreePolicy::proportional_flt_min;
     FullPredictor full(wind, full_information_params(glider, mp));
-    Flight<FourierWind, Glider, MctsPilot<Gp>, RandomPilot<Glider>, FullPilot> flight(wind, glider);
+    using Partial = PlannerPilot<Mcts<Gp, Glider, Tree, Seg>>;
+    using Full = PlannerPilot<Mcts<FullPredictor, Glider, Tree, Seg>, SharedPredictor>;
+    Flight<FourierWind, Glider, Partial, RandomPilot<Glider>, Full> flight(wind, glider);
     flight.on_decision([&full](const FourierWind& f) { full.update(f); });
     for (std::uint64_t i = 0; i < 3; ++i) {
       const GliderState s = initial_state(glider, wind.box_length(), 4, i);
-      flight.add(MctsPilot<Gp>(Gp(table, gp_params), glider, mp, 4, i), s);
-      flight.add(RandomPilot(glider, 4, 10 + i), s);
-      flight.add(FullPilot(full, glider, mp, 4, 20 + i), s);
+      flight.add(Partial(Gp(table, gp_params), glider, mp, 4, i), s);
+      flight.add(RandomPilot<Glider>(glider, 4, 10 + i), s);
+      flight.add(Full(full, glider, mp, 4, 20 + i), s);
     }
     flight.run(10.0);
     std::vector<FlightRow> all;
     for (std::size_t i = 0; i < flight.size(); ++i)
       for (const FlightRow& r : flight.track(i)) all.push_back(r);
     return all;
+  };
+  const auto fly = [&](int threads, int variant) {
+    using Default = HeldWind<>;
+    if (variant == 1)  // the approximations: the segment map and the wind grid
+      return fly_with.template operator()<Uct, HeldWind<MappedFlow, GridLookup>>(threads, variant);
+    if (variant == 2) return fly_with.template operator()<Proportional, Default>(threads, variant);
+    if (variant == 3)
+      return fly_with.template operator()<ProportionalFltMin, Default>(threads, variant);
+    return fly_with.template operator()<Uct, Default>(threads, variant);
   };
   std::vector<FlightRow> uct;
   for (const int variant : {0, 1, 2, 3}) {

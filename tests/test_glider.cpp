@@ -38,14 +38,16 @@ SteadyFlight steady(double bank_deg, bool euler = false, double dt = 0.05) {
   const auto advance = [&](double duration) {
     const auto steps = std::lround(duration / dt);
     for (long i = 0; i < steps; ++i)
-      s = euler ? glider.euler_step(s, 0.0, dt, still_air) : glider.step(s, 0.0, dt, still_air);
+      s = euler ? integrate_step_with<Euler>(glider, s, 0.0, dt, still_air)
+                : glider.step(s, 0.0, dt, still_air);
   };
   advance(300.0);
   const GliderState a = s;
   double heading = 0.0, prev = std::atan2(s.velocity.y, s.velocity.x);
   const auto steps = std::lround(100.0 / dt);
   for (long i = 0; i < steps; ++i) {
-    s = euler ? glider.euler_step(s, 0.0, dt, still_air) : glider.step(s, 0.0, dt, still_air);
+    s = euler ? integrate_step_with<Euler>(glider, s, 0.0, dt, still_air)
+                : glider.step(s, 0.0, dt, still_air);
     const double h = std::atan2(s.velocity.y, s.velocity.x);
     double d = h - prev;
     if (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;

@@ -131,9 +131,6 @@ TEST_CASE("bad planner parameters are rejected with the parameter's name") {
   p.segment_steps = 0;
   CHECK(thrown_parameter(p) == "MctsParams.segment_steps");
   p = {};
-  p.tree_policy = static_cast<TreePolicy>(7);
-  CHECK(thrown_parameter(p) == "MctsParams.tree_policy");
-  p = {};
   CHECK(thrown_parameter(p).empty());
   // The constructor validates too.
   MctsParams bad;
@@ -152,21 +149,21 @@ TEST_CASE("with a zero-wind predictor MCTS flies straight") {
   GliderState s = level_flight();
   const int max_level = max_bank_level(glider.params());
   for (int k = 0; k < 10; ++k) {
-    const MctsDecision d = mcts.decide(s, none, 0.5 * k, k);
+    const Decision d = mcts.decide(s, none, 0.5 * k, k);
     CHECK(d.move == 0);
     CHECK(d.children == 3);
     CHECK(d.expected_gain < 0.0);  // in still air energy is only lost
   }
   s.bank = 3 * glider.params().bank_step();
   for (int k = 0; k < 3; ++k) {
-    const MctsDecision d = mcts.decide(s, none, 0.0, 100 + k);
+    const Decision d = mcts.decide(s, none, 0.0, 100 + k);
     CHECK(d.move == -1);
     s.bank = (bank_level(s, glider.params()) + d.move) * glider.params().bank_step();
   }
   CHECK(bank_level(s, glider.params()) == 0);
   // At the limit only two moves are offered.
   s.bank = max_level * glider.params().bank_step();
-  const MctsDecision d = mcts.decide(s, none, 0.0, 200);
+  const Decision d = mcts.decide(s, none, 0.0, 200);
   CHECK(d.children == 2);
   CHECK(d.move == -1);
 }
@@ -183,7 +180,7 @@ TEST_CASE("every playout is backed up: root-child visits add up to the playouts"
     p.depth = 8;
     p.batch = batch;
     Mcts<NoInformation> mcts(glider, p, 3, 1);
-    const MctsDecision d = mcts.decide(level_flight(), NoInformation{}, 0.0, 0);
+    const Decision d = mcts.decide(level_flight(), NoInformation{}, 0.0, 0);
     CHECK(d.visits[0] + d.visits[1] + d.visits[2] == p.playouts);
     // One new node per playout, plus the unvisited siblings allocated with it.
     const auto nodes = mcts.nodes();
@@ -230,10 +227,10 @@ TEST_CASE("batched playouts: the same decisions in the clear cases, reproducible
   p.playouts = 4000;
   Mcts<KnownWind<Thermal>> a(glider, p, 1, 0), b(glider, p, 1, 0);
   const GliderState s{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
-  const MctsDecision da = a.decide(s, known, 0.0, 0);
+  const Decision da = a.decide(s, known, 0.0, 0);
   CHECK(da.move == 1);
   CHECK(da.expected_gain > 0.0);
-  const MctsDecision db = b.decide(s, known, 0.0, 0);
+  const Decision db = b.decide(s, known, 0.0, 0);
   CHECK(db.values == da.values);
   CHECK(db.visits == da.visits);
 }
@@ -246,16 +243,16 @@ TEST_CASE("MCTS decisions are reproducible and keyed by (seed, glider, decision)
   const Uniform known(air);
   Mcts<Uniform> a(glider, p, 11, 4), b(glider, p, 11, 4), c(glider, p, 12, 4);
   const GliderState s = level_flight(glider.params().bank_step());
-  const MctsDecision da = a.decide(s, known, 3.0, 6);
-  const MctsDecision db = b.decide(s, known, 3.0, 6);
+  const Decision da = a.decide(s, known, 3.0, 6);
+  const Decision db = b.decide(s, known, 3.0, 6);
   CHECK(da.move == db.move);
   CHECK(da.visits == db.visits);
   CHECK(da.values == db.values);
   // Another seed draws other random completions: the values differ.
-  const MctsDecision dc = c.decide(s, known, 3.0, 6);
+  const Decision dc = c.decide(s, known, 3.0, 6);
   CHECK(dc.values != da.values);
   // Repeating a decision on the same planner gives the same result.
-  const MctsDecision da2 = a.decide(s, known, 3.0, 6);
+  const Decision da2 = a.decide(s, known, 3.0, 6);
   CHECK(da2.values == da.values);
 }
 
@@ -275,12 +272,12 @@ TEST_CASE("one RK4 step per segment matches fine per-stage planning in a uniform
   coarse.playouts = 3000;
   MctsParams fine = coarse;
   fine.segment_steps = glider.params().steps_per_decision();
-  fine.wind_sampling = WindSampling::per_stage;
-  Mcts<Uniform> mc(glider, coarse, 5, 0), mf(glider, fine, 5, 0);
+  Mcts<Uniform> mc(glider, coarse, 5, 0);
+  Mcts<Uniform, Glider, Uct, PerStage> mf(glider, fine, 5, 0);
   for (int level : {-4, -1, 0, 2, 4}) {
     const GliderState s = level_flight(level * glider.params().bank_step());
-    const MctsDecision dc = mc.decide(s, known, 0.0, 1);
-    const MctsDecision df = mf.decide(s, known, 0.0, 1);
+    const Decision dc = mc.decide(s, known, 0.0, 1);
+    const Decision df = mf.decide(s, known, 0.0, 1);
     CHECK(dc.move == df.move);
     for (int c = 0; c < dc.children; ++c)
       CHECK(std::abs(dc.values[c] - df.values[c]) < 5e-3);
@@ -303,7 +300,7 @@ TEST_CASE("a full-information planner steers into a thermal") {
   Mcts<KnownWind<Thermal>> mcts(glider, p, 1, 0);
   // At (0, -6 l_c) heading +x: the thermal is to the left (positive bank).
   GliderState s{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
-  const MctsDecision d = mcts.decide(s, known, 0.0, 0);
+  const Decision d = mcts.decide(s, known, 0.0, 0);
   CHECK(d.move == 1);
   CHECK(d.expected_gain > 0.0);
   CHECK(d.values[0] < d.values[2]);  // turning away is worse than turning in
@@ -316,11 +313,11 @@ TEST_CASE("subtree reuse keeps the chosen child's statistics") {
   p.reuse_subtree = true;
   Mcts<NoInformation> mcts(glider, p, 2, 0);
   GliderState s = level_flight();
-  const MctsDecision d1 = mcts.decide(s, NoInformation{}, 0.0, 0);
+  const Decision d1 = mcts.decide(s, NoInformation{}, 0.0, 0);
   const int carried = d1.visits[1];  // move 0 (the middle child) is chosen
   REQUIRE(d1.move == 0);
   s.position += s.velocity * 0.5;
-  const MctsDecision d2 = mcts.decide(s, NoInformation{}, 0.5, 1);
+  const Decision d2 = mcts.decide(s, NoInformation{}, 0.5, 1);
   CHECK(d2.move == 0);
   // The root now holds the chosen child's old playouts plus the new ones.
   CHECK(mcts.nodes()[0].visits == carried + p.playouts);
@@ -414,7 +411,7 @@ TEST_CASE("MCTS against exhaustive search of every path at depth 4 and 5") {
           if (static_cast<int>(m) - 1 != best_move) runner_up = std::max(runner_up, e.best[m]);
         MESSAGE(c.name << ", depth " << depth << ": " << e.paths.size() << " paths, margin "
                        << e.top() - runner_up << " of a spread " << e.top() - e.bottom());
-        const MctsDecision d = planner.decide(c.start, predictor, 0.0, 0);
+        const Decision d = planner.decide(c.start, predictor, 0.0, 0);
         CHECK(d.move == best_move);
         int visits = 0;
         for (int k = 0; k < d.children; ++k) {
@@ -500,7 +497,7 @@ TEST_CASE("the best path's planned gain is the gain flown along it") {
   // The exhaustive best depth-4 path (previous tests) flown by a Flight
   // with a scripted pilot: RK4 steps of dt = 0.05 s in the exact wind at
   // every stage, energy from the recorded rows. The fine reference planner
-  // (segment_steps = 10 = 0.5 s / dt, wind_sampling = per_stage) integrates
+  // (segment_steps = 10 = 0.5 s / dt, PerStage segments) integrates
   // exactly so in a steady field: the same RK4 steps, the same stage winds,
   // so it must agree to rounding (the Flight batches the stages of its
   // gliders; the recorded energies are in metres: bound 1e-12 v_c^2,
@@ -524,12 +521,12 @@ TEST_CASE("the best path's planned gain is the gain flown along it") {
   coarse.depth = 4;
   MctsParams fine = coarse;
   fine.segment_steps = glider.params().steps_per_decision();
-  fine.wind_sampling = WindSampling::per_stage;
   REQUIRE(fine.segment_steps == 10);
   const auto run = [&](const auto& field, const auto& predictor, const GliderState& s,
                        double bound) {
     using P = std::remove_cvref_t<decltype(predictor)>;
-    Mcts<P> mc(glider, coarse, 1, 0), mf(glider, fine, 1, 0);
+    Mcts<P> mc(glider, coarse, 1, 0);
+    Mcts<P, Glider, Uct, PerStage> mf(glider, fine, 1, 0);
     const Exhaustive e = exhaustive(mc, predictor, s, 0.0);
     const std::vector<int>& best = e.paths[e.best_path];
     const double flown = flown_gain(field, glider, s, best);

@@ -274,30 +274,18 @@ TEST_CASE("MctsParams and the planner's grids reject bad values by name") {
                                  {MctsChoice::best_mean, MctsChoice::most_visited},
                                  {static_cast<MctsChoice>(2), static_cast<MctsChoice>(99),
                                   static_cast<MctsChoice>(-1)});
-  member<MctsParams, TreePolicy>(cases, {}, mcts, "MctsParams.tree_policy",
-                                 [](MctsParams& p, TreePolicy v) { p.tree_policy = v; },
-                                 {TreePolicy::uct, TreePolicy::proportional,
-                                  TreePolicy::proportional_flt_min},
-                                 {static_cast<TreePolicy>(3), static_cast<TreePolicy>(99),
-                                  static_cast<TreePolicy>(-1)});
-  member<MctsParams, WindSampling>(cases, {}, mcts, "MctsParams.wind_sampling",
-                                   [](MctsParams& p, WindSampling v) { p.wind_sampling = v; },
-                                   {WindSampling::segment_midpoint, WindSampling::per_stage},
-                                   {static_cast<WindSampling>(2), static_cast<WindSampling>(99),
-                                    static_cast<WindSampling>(-1)});
   member<MctsParams, int>(cases, {}, mcts, "MctsParams.segment_steps",
                           [](MctsParams& p, int v) { p.segment_steps = v; }, {1, 10, 1000},
                           {0, 1001, -1});
   member<MctsParams, int>(cases, {}, mcts, "MctsParams.batch", [](MctsParams& p, int v) { p.batch = v; },
                           {1, 8, MctsParams::max_batch}, {0, MctsParams::max_batch + 1, -8});
-  // The segment map and the wind grid need segment_midpoint sampling.
-  MctsParams per_stage;
-  per_stage.wind_sampling = WindSampling::per_stage;
-  member<MctsParams, bool>(cases, per_stage, mcts, "MctsParams.segment_map",
-                           [](MctsParams& p, bool v) { p.segment_map = v; }, {false}, {true});
-  member<MctsParams, double>(cases, per_stage, mcts, "MctsParams.wind_grid.spacing",
-                             [](MctsParams& p, double v) { p.wind_grid.spacing = v; }, {0.0},
-                             {10.0, tiny_});
+  // The grid lookup needs a grid: a spacing > 0.
+  const auto gridded = [](const MctsParams& p) {
+    (void)Mcts<NoInformation, Glider, Uct, HeldWind<IntegratedFlow, GridLookup>>(Glider{}, p, 1, 0);
+  };
+  member<MctsParams, double>(cases, {}, gridded, "Mcts<..., GridLookup>(MctsParams.wind_grid.spacing)",
+                             [](MctsParams& p, double v) { p.wind_grid.spacing = v; }, {10.0, 1e-3},
+                             {0.0}, "MctsParams.wind_grid.spacing");
   // Nested structs are validated with the planner's, under their own names.
   member<MctsParams, int>(cases, {}, mcts, "MctsParams.map.speed_cells",
                           [](MctsParams& p, int v) { p.map.speed_cells = v; }, {}, {3},
@@ -309,9 +297,6 @@ TEST_CASE("MctsParams and the planner's grids reject bad values by name") {
   const auto planner = [](const MctsParams& p) { (void)Mcts<NoInformation>(Glider{}, p, 1, 0); };
   member<MctsParams, int>(cases, {}, planner, "Mcts(MctsParams.depth)",
                           [](MctsParams& p, int v) { p.depth = v; }, {1}, {0, 201}, "MctsParams.depth");
-  member<MctsParams, WindSampling>(cases, {}, planner, "Mcts(MctsParams.wind_sampling)",
-                                   [](MctsParams& p, WindSampling v) { p.wind_sampling = v; }, {},
-                                   {static_cast<WindSampling>(99)}, "MctsParams.wind_sampling");
 
   using SM = SegmentMapParams;
   const auto map = [](const SM& p) { p.validate(); };

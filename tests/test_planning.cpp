@@ -15,7 +15,7 @@
 #include "soaring/plan/segment_map.hpp"
 #include "soaring/plan/wind_grid.hpp"
 #include "soaring/core/random.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/integrators.hpp"
 #include "soaring/predict/full_information.hpp"
 #include "soaring/predict/gaussian_process.hpp"
 #include "soaring/predict/known_wind.hpp"
@@ -85,8 +85,8 @@ void same_decisions(const P& predictor, const GliderState& start, double t, doub
   const Opaque<P> opaque(predictor);
   GliderState s = start;
   for (std::uint64_t k = 0; k < 3; ++k) {
-    const MctsDecision a = own.decide(s, predictor, t, k);
-    const MctsDecision b = generic.decide(s, opaque, t, k);
+    const Decision a = own.decide(s, predictor, t, k);
+    const Decision b = generic.decide(s, opaque, t, k);
     CHECK(a.move == b.move);
     CHECK(a.children == b.children);
     CHECK(a.nodes == b.nodes);
@@ -238,12 +238,6 @@ TEST_CASE("the segment flow map reproduces the held-wind flow") {
   CHECK_FALSE(map.fly(far, Vec3{}));
   CHECK(far.position == before.position);
   CHECK(far.velocity == before.velocity);
-  // The planner accepts the map for the Glider and rejects it with per-stage
-  // sampling.
-  MctsParams mp;
-  mp.segment_map = true;
-  mp.wind_sampling = WindSampling::per_stage;
-  CHECK_THROWS_AS(mp.validate(), soaring::invalid_argument);
 }
 
 TEST_CASE("the wind grid interpolates a plan's winds near the glider") {

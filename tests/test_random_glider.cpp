@@ -1,4 +1,4 @@
-// The random glider: bank moves, RandomPolicy, NoInformation, and the
+// The random glider: bank moves, RandomPlanner, NoInformation, and the
 // climb-rate statistic (docs/dynamics.md#the-random-glider).
 
 #include <doctest/doctest.h>
@@ -94,24 +94,29 @@ TEST_CASE("the random policy's bank walk is uniform over the nine levels") {
   // ~1e4 effectively independent samples: the SD of a level's frequency is
   // ~sqrt(p (1 - p) / 1e4) = 0.003 against p = 1/9 = 0.111; bound 0.012 (4 SD).
   const GliderParams params;
-  const RandomPolicy policy(Glider(params), 5, 0);
+  const Glider glider(params);
+  const RandomPlanner policy(glider, 5, 0);
+  const NoInformation none;
   GliderState s;
   std::vector<double> count(9, 0.0);
   const int n = 400000;
   for (int k = 0; k < n; ++k) {
-    const int move = policy.decide(s, static_cast<std::uint64_t>(k));
-    policy.apply(s, move);
+    const int move = policy.decide(s, none, 0.0, static_cast<std::uint64_t>(k)).move;
+    glider.apply(s, move);
     const int level = bank_level(s, params);
     REQUIRE(std::abs(level) <= 4);
     count[level + 4] += 1.0;
   }
   for (double c : count) CHECK(std::abs(c / n - 1.0 / 9.0) < 0.012);
   // Same seed, glider and decision: same move; another glider: another sequence.
-  const RandomPolicy again(Glider(params), 5, 0), other(Glider(params), 5, 1);
+  const RandomPlanner again(glider, 5, 0), other(glider, 5, 1);
   int same = 0, differ = 0;
+  const auto move = [&](const RandomPlanner<Glider>& p, std::uint64_t k) {
+    return p.decide(GliderState{}, none, 0.0, k).move;
+  };
   for (std::uint64_t k = 0; k < 200; ++k) {
-    same += policy.decide(GliderState{}, k) == again.decide(GliderState{}, k);
-    differ += policy.decide(GliderState{}, k) != other.decide(GliderState{}, k);
+    same += move(policy, k) == move(again, k);
+    differ += move(policy, k) != move(other, k);
   }
   CHECK(same == 200);
   CHECK(differ > 50);
@@ -126,7 +131,7 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
   const NoInformation none;
   std::vector<double> sinks;
   for (std::uint64_t g = 0; g < 100; ++g) {
-    const RandomPolicy policy(glider, 17, g);
+    const RandomPlanner policy(glider, 17, g);
     const CounterRng init(17, RngDomain::glider_initial);
     const double heading = 2.0 * std::numbers::pi * init.uniform(g);
     GliderState s;  // paper start: horizontal 10 m/s, uniform heading, bank 0
@@ -136,8 +141,7 @@ TEST_CASE("in still air the random glider sinks 0.80 +- 0.02 m/s") {
     for (std::uint64_t k = 0; k < 1000; ++k) {  // 1000 decisions of 0.5 s
       t.push_back(time);
       z.push_back(s.position.z);
-      (void)none.predict(time, s.position);  // the random glider's (empty) belief
-      policy.apply(s, policy.decide(s, k));
+      glider.apply(s, policy.decide(s, none, time, k).move);
       for (int i = 0; i < params.steps_per_decision(); ++i) {
         s = glider.step(s, time, 0.05, test::still_air);
         time += 0.05;

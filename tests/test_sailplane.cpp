@@ -16,7 +16,7 @@
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/dynamics/sailplane.hpp"
 #include "soaring/plan/mcts.hpp"
-#include "soaring/plan/random_policy.hpp"
+#include "soaring/plan/random_planner.hpp"
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
 #include "soaring/sim/flight.hpp"
@@ -391,7 +391,7 @@ TEST_CASE("bad sailplane parameters and states are rejected naming the parameter
   s.lift_coefficient = 2.0;
   Thermal field;
   Flight<Thermal, Sailplane, RandomPilot<Sailplane>> flight(field, d);
-  CHECK_THROWS_AS(flight.add(RandomPilot(d, 1, 0), s), soaring::invalid_argument);
+  CHECK_THROWS_AS(flight.add(RandomPilot<Sailplane>(d, 1, 0), s), soaring::invalid_argument);
   Mcts<NoInformation, Sailplane> mcts(d, MctsParams{}, 1, 0);
   CHECK_THROWS_AS((void)mcts.decide(s, NoInformation{}, 0.0, 0), soaring::invalid_argument);
 }
@@ -453,7 +453,7 @@ TEST_CASE("the random sailplane pilot's walk is uniform over bank levels and ove
   std::vector<double> lift(static_cast<std::size_t>(p.lift_levels()), 0.0);
   int refused = 0;
   for (int g = 0; g < n; ++g) {
-    const RandomPilot<Sailplane> pilot(d, 21, static_cast<std::uint64_t>(g));
+    RandomPilot<Sailplane> pilot(d, 21, static_cast<std::uint64_t>(g));
     SailplaneState s;
     s.lift_coefficient = 0.8;
     for (int k = 0; k < decisions; ++k) {
@@ -499,9 +499,9 @@ TEST_CASE("a dynamics model with a state type of its own plugs into Flight and M
   mp.playouts = 300;
   mp.depth = 6;
   const CountingState start = initial_state(d, 50.0, 4, 0);
-  flight.add(RandomPilot(d, 4, 0), start);
+  flight.add(RandomPilot<CountingGlider>(d, 4, 0), start);
   flight.add(SharedMctsPilot<NoInformation, CountingGlider>(none, d, mp, 4, 1), start);
-  plain.add(RandomPilot(glider, 4, 0), CountingGlider::plain(start));
+  plain.add(RandomPilot<Glider>(glider, 4, 0), CountingGlider::plain(start));
   flight.run(5.0);
   plain.run(5.0);
   CHECK(flight.state(0).moves == 10);
@@ -514,7 +514,7 @@ TEST_CASE("a dynamics model with a state type of its own plugs into Flight and M
   // A decision from a banked state: rolling out is best in still air.
   Mcts<NoInformation, CountingGlider> mcts(d, mp, 2, 0);
   CountingState s{{0.0, 0.0, 10.0}, {1.0, 0.0, 0.0}, 20.0 * deg, 0};
-  const MctsDecision dec = mcts.decide(s, none, 0.0, 0);
+  const Decision dec = mcts.decide(s, none, 0.0, 0);
   CHECK(dec.children == 3);
   CHECK(dec.move == -1);
   CHECK(dec.visits[0] + dec.visits[1] + dec.visits[2] == mp.playouts);

@@ -1,4 +1,5 @@
-// The planner's tree policies (MctsParams::tree_policy, plan/mcts/selection.hpp,
+// The planner's tree policies (the types Uct, Proportional and
+// ProportionalFltMin of plan/mcts/selection.hpp,
 // docs/planning.md#tree-policies): the proportional rules' weights and draws,
 // their determinism, and what they do to a search.
 
@@ -28,21 +29,35 @@ struct Child {
   int visits;
 };
 
-std::vector<double> weights(TreePolicy policy, const std::vector<Child>& ch) {
+// The proportional rules and UCT as runtime tags of this test (the planner
+// takes them as types).
+enum class Rule { uct, proportional, flt_min };
+
+std::vector<double> weights(Rule policy, const std::vector<Child>& ch) {
   std::vector<double> w(ch.size());
-  proportional_weights(policy, ch.data(), static_cast<int>(ch.size()), w.data());
+  if (policy == Rule::proportional)
+    Proportional::weights(ch.data(), static_cast<int>(ch.size()), w.data());
+  else
+    ProportionalFltMin::weights(ch.data(), static_cast<int>(ch.size()), w.data());
   return w;
 }
 
-// Empirical frequencies of n draws of proportional_child with uniforms from
-// a counter-based stream of its own.
-std::vector<double> frequencies(TreePolicy policy, const std::vector<Child>& ch, int n) {
+// The child a proportional rule draws with the uniform u.
+int draw_child(Rule policy, const Child* ch, int count, double u) {
+  const auto draw = [u] { return u; };
+  return policy == Rule::proportional ? Proportional{}.select(ch, count, draw)
+                                      : ProportionalFltMin{}.select(ch, count, draw);
+}
+
+// Empirical frequencies of n draws of draw_child with uniforms from a
+// counter-based stream of its own.
+std::vector<double> frequencies(Rule policy, const std::vector<Child>& ch, int n) {
   const CounterRng rng(2027, RngDomain::user);
   std::vector<double> f(ch.size(), 0.0);
   int outside = 0;
   for (int i = 0; i < n; ++i) {
-    const int c = proportional_child(policy, ch.data(), static_cast<int>(ch.size()),
-                                     rng.uniform(static_cast<std::uint64_t>(i)));
+    const int c = draw_child(policy, ch.data(), static_cast<int>(ch.size()),
+                             rng.uniform(static_cast<std::uint64_t>(i)));
     if (c < 0 || c >= static_cast<int>(ch.size())) {
       ++outside;
       continue;
@@ -53,22 +68,33 @@ std::vector<double> frequencies(TreePolicy policy, const std::vector<Child>& ch,
   return f;
 }
 
-std::string name(TreePolicy p) {
-  return p == TreePolicy::proportional ? "proportional" : "proportional_flt_min";
+std::string name(Rule p) {
+  return p == Rule::proportional ? "proportional" : "proportional_flt_min";
 }
 
 using test::level_flight;
 
-// A Mcts decision with the given policy (and batch), all else default.
-template <class P>
-MctsDecision decide(TreePolicy policy, int batch, int playouts, std::uint64_t seed,
-                    const GliderState& s, const P& predictor) {
+// A Mcts decision with the tree policy Tree (and batch), all else default.
+template <class Tree, class P>
+Decision decide_with(int batch, int playouts, std::uint64_t seed, const GliderState& s,
+                     const P& predictor) {
   MctsParams p;
   p.playouts = playouts;
   p.batch = batch;
-  p.tree_policy = policy;
-  Mcts<P> m(Glider{}, p, seed, 0);
+  Mcts<P, Glider, Tree> m(Glider{}, p, seed, 0);
   return m.decide(s, predictor, 0.0, 0);
+}
+template <class P>
+Decision decide(Rule policy, int batch, int playouts, std::uint64_t seed, const GliderState& s,
+                const P& predictor) {
+  switch (policy) {
+    case Rule::proportional:
+      return decide_with<Proportional>(batch, playouts, seed, s, predictor);
+    case Rule::flt_min:
+      return decide_with<ProportionalFltMin>(batch, playouts, seed, s, predictor);
+    default:
+      return decide_with<Uct>(batch, playouts, seed, s, predictor);
+  }
 }
 
 }  // namespace
@@ -124,12 +150,12 @@ TEST_CASE("proportional tree policies: the weights w_c and the frequencies of th
   constexpr int n = 200000;
   for (const Case& k : cases) {
     CAPTURE(k.what);
-    for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+    for (const Rule policy : {Rule::proportional, Rule::flt_min}) {
       CAPTURE(name(policy));
       const std::vector<double>& expected =
-          policy == TreePolicy::proportional ? k.proportional : k.flt_min;
+          policy == Rule::proportional ? k.proportional : k.flt_min;
       const std::vector<double>& other =
-          policy == TreePolicy::proportional ? k.flt_min : k.proportional;
+          policy == Rule::proportional ? k.flt_min : k.proportional;
       // The rule and the hand formulas round differently (e.g. 0.15 / 0.4
       // against (0.25 - 0.1) / (0.5 - 0.1)): a few ulp, 1e-14 relative.
       const std::vector<double> w = weights(policy, k.children);
@@ -159,9 +185,8 @@ TEST_CASE("proportional tree policies: the weights w_c and the frequencies of th
   }
   // The draw's ends: u = 0 gives the first child, u just below 1 the last.
   const std::vector<Child> ch = {{-0.8, 1}, {-0.75, 4}, {-0.9, 100}};
-  CHECK(proportional_child(TreePolicy::proportional_flt_min, ch.data(), 3, 0.0) == 0);
-  CHECK(proportional_child(TreePolicy::proportional_flt_min, ch.data(), 3,
-                           std::nextafter(1.0, 0.0)) == 2);
+  CHECK(draw_child(Rule::flt_min, ch.data(), 3, 0.0) == 0);
+  CHECK(draw_child(Rule::flt_min, ch.data(), 3, std::nextafter(1.0, 0.0)) == 2);
 }
 
 TEST_CASE("proportional tree policies: reproducible, and batched playouts count virtual visits") {
@@ -174,45 +199,44 @@ TEST_CASE("proportional tree policies: reproducible, and batched playouts count 
   const UniformWind air(Vec3{0.05, -0.02, 0.01});
   const KnownWind<UniformWind> known(air);
   const GliderState s = level_flight(Glider{}.params().bank_step());
-  for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
+  for (const Rule policy : {Rule::proportional, Rule::flt_min}) {
     CAPTURE(name(policy));
     for (const int batch : {1, 8}) {
       CAPTURE(batch);
-      const MctsDecision a = decide(policy, batch, 800, 11, s, known);
-      const MctsDecision b = decide(policy, batch, 800, 11, s, known);
+      const Decision a = decide(policy, batch, 800, 11, s, known);
+      const Decision b = decide(policy, batch, 800, 11, s, known);
       CHECK(a.move == b.move);
       CHECK(a.visits == b.visits);
       CHECK(a.values == b.values);
       CHECK(a.nodes == b.nodes);
-      const MctsDecision c = decide(policy, batch, 800, 12, s, known);
+      const Decision c = decide(policy, batch, 800, 12, s, known);
       CHECK(c.values != a.values);
       // The draws change the tree: not UCT's.
-      const MctsDecision u = decide(TreePolicy::uct, batch, 800, 11, s, known);
+      const Decision u = decide(Rule::uct, batch, 800, 11, s, known);
       CHECK(u.visits != a.visits);
     }
   }
   const NoInformation none;
-  const MctsDecision one =
-      decide(TreePolicy::proportional_flt_min, 1, 1000, 3, level_flight(), none);
-  const MctsDecision eight =
-      decide(TreePolicy::proportional_flt_min, 8, 1000, 3, level_flight(), none);
+  const Decision one =
+      decide(Rule::flt_min, 1, 1000, 3, level_flight(), none);
+  const Decision eight =
+      decide(Rule::flt_min, 8, 1000, 3, level_flight(), none);
   CHECK(one.visits == eight.visits);
   CHECK(one.values == eight.values);
   CHECK(one.nodes == eight.nodes);
   // With a value term (the range rule), batching changes which leaves are taken.
-  const MctsDecision p1 = decide(TreePolicy::proportional, 1, 1000, 3, level_flight(), none);
-  const MctsDecision p8 = decide(TreePolicy::proportional, 8, 1000, 3, level_flight(), none);
+  const Decision p1 = decide(Rule::proportional, 1, 1000, 3, level_flight(), none);
+  const Decision p8 = decide(Rule::proportional, 8, 1000, 3, level_flight(), none);
   CHECK(p1.visits != p8.visits);
   // No state carries over between decisions: the same decision on the same
   // planner repeats, another decision index draws another tree.
   MctsParams p;
   p.playouts = 500;
-  p.tree_policy = TreePolicy::proportional;
-  Mcts<NoInformation> m(Glider{}, p, 5, 2);
-  const MctsDecision d1 = m.decide(level_flight(), none, 0.0, 4);
-  const MctsDecision d2 = m.decide(level_flight(), none, 0.0, 4);
+  Mcts<NoInformation, Glider, Proportional> m(Glider{}, p, 5, 2);
+  const Decision d1 = m.decide(level_flight(), none, 0.0, 4);
+  const Decision d2 = m.decide(level_flight(), none, 0.0, 4);
   CHECK(d1.values == d2.values);
-  const MctsDecision d3 = m.decide(level_flight(), none, 0.0, 5);  // another decision index
+  const Decision d3 = m.decide(level_flight(), none, 0.0, 5);  // another decision index
   CHECK(d3.values != d1.values);
 }
 
@@ -229,13 +253,13 @@ TEST_CASE(
   const Thermal thermal(tp);
   const KnownWind<Thermal> known(thermal);
   const GliderState towards{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
-  for (const TreePolicy policy : {TreePolicy::proportional, TreePolicy::proportional_flt_min})
+  for (const Rule policy : {Rule::proportional, Rule::flt_min})
     for (const int batch : {1, 8})
       for (const std::uint64_t seed : {1, 2, 3}) {
         CAPTURE(name(policy));
         CAPTURE(batch);
         CAPTURE(seed);
-        const MctsDecision d = decide(policy, batch, 4000, seed, towards, known);
+        const Decision d = decide(policy, batch, 4000, seed, towards, known);
         CHECK(d.move == 1);
         CHECK(d.expected_gain > 0.0);
         CHECK(d.values[0] < d.values[2]);
@@ -252,21 +276,21 @@ TEST_CASE(
   // 3% of 2000 / 3); the 1 / sqrt(N) rule pulls them together.
   const NoInformation none;
   const GliderState banked = level_flight(3 * Glider{}.params().bank_step());
-  const auto ratio = [](const MctsDecision& d) {
+  const auto ratio = [](const Decision& d) {
     const int hi = std::max({d.visits[0], d.visits[1], d.visits[2]});
     const int lo = std::min({d.visits[0], d.visits[1], d.visits[2]});
     return static_cast<double>(hi) / lo;
   };
   for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
     CAPTURE(seed);
-    const MctsDecision u = decide(TreePolicy::uct, 1, 2000, seed, banked, none);
-    const MctsDecision p = decide(TreePolicy::proportional, 1, 2000, seed, banked, none);
-    const MctsDecision f = decide(TreePolicy::proportional_flt_min, 1, 2000, seed, banked, none);
+    const Decision u = decide(Rule::uct, 1, 2000, seed, banked, none);
+    const Decision p = decide(Rule::proportional, 1, 2000, seed, banked, none);
+    const Decision f = decide(Rule::flt_min, 1, 2000, seed, banked, none);
     MESSAGE("seed " << seed << " visits uct " << u.visits[0] << " " << u.visits[1] << " "
                     << u.visits[2] << ", proportional " << p.visits[0] << " " << p.visits[1] << " "
                     << p.visits[2] << ", flt_min " << f.visits[0] << " " << f.visits[1] << " "
                     << f.visits[2]);
-    for (const MctsDecision* d : {&u, &p, &f}) {
+    for (const Decision* d : {&u, &p, &f}) {
       CHECK(d->move == -1);
       CHECK(d->values[0] < 0.0);
       CHECK(d->values[1] < 0.0);
@@ -280,24 +304,65 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("MctsParams.tree_policy: an unknown value is rejected by name") {
+TEST_CASE("Uct: the child with the largest V + 2 C sqrt(2 ln N / N_c), the first of equals") {
+  // The bonus written out by hand for C = 0.5 and C = 2 (the planner's
+  // tables hold sqrt(2 ln n) and 1 / sqrt(n) to the last bit of the
+  // direct formula, so the ranking is exact).
+  const std::vector<Child> ch = {{0.90, 50}, {0.10, 5}, {0.85, 60}, {0.10, 5}};
+  for (const double c : {0.1, 0.5, 2.0}) {
+    CAPTURE(c);
+    MctsParams p;
+    p.exploration = c;
+    const Uct uct(p);
+    int total = 0;
+    for (const Child& k : ch) total += k.visits;
+    int best = 0;
+    double best_u = -1e300;
+    for (int i = 0; i < 4; ++i) {
+      const double u = ch[static_cast<std::size_t>(i)].value +
+                       2.0 * c * std::sqrt(2.0 * std::log(static_cast<double>(total)) /
+                                           ch[static_cast<std::size_t>(i)].visits);
+      if (u > best_u + 1e-12) {
+        best_u = u;
+        best = i;
+      }
+    }
+    const auto no_draw = [] { return 0.5; };
+    CHECK(uct.select(ch.data(), 4, no_draw) == best);
+  }
+  // With C = 0.1 the best mean wins; with C = 2 the little-visited child 1
+  // (its twin 3 loses the tie) does: the two cases tell the bonus apart.
+  MctsParams low, high;
+  low.exploration = 0.1;
+  high.exploration = 2.0;
+  const auto no_draw = [] { return 0.5; };
+  CHECK(Uct(low).select(ch.data(), 4, no_draw) == 0);
+  CHECK(Uct(high).select(ch.data(), 4, no_draw) == 1);
+}
+
+namespace {
+// A user's tree policy: always the last child.
+struct LastChild {
+  explicit LastChild(const MctsParams&) {}
+  template <class Child, class Draw>
+  int select(const Child*, int count, Draw&&) const {
+    return count - 1;
+  }
+};
+}  // namespace
+
+TEST_CASE("TreePolicy: the policy types model the concept, other types do not") {
+  static_assert(TreePolicy<Uct> && TreePolicy<Proportional> && TreePolicy<ProportionalFltMin>);
+  static_assert(!TreePolicy<int> && !TreePolicy<MctsParams>);
+  // With LastChild the planner visits the root children in order once each
+  // (unvisited children first), and afterwards only the last.
+  static_assert(TreePolicy<LastChild>);
   MctsParams p;
-  CHECK(p.tree_policy == TreePolicy::uct);  // the default
-  p.tree_policy = static_cast<TreePolicy>(3);
-  try {
-    p.validate();
-    FAIL("an out-of-range tree_policy was accepted");
-  } catch (const soaring::invalid_argument& e) {
-    CHECK(std::string(e.parameter()) == "MctsParams.tree_policy");
-    const std::string what = e.what();
-    CHECK(what.find(
-              "TreePolicy::uct, TreePolicy::proportional or TreePolicy::proportional_flt_min") !=
-          std::string::npos);
-  }
-  CHECK_THROWS_AS((Mcts<NoInformation>(Glider{}, p, 1, 0)), soaring::invalid_argument);
-  for (const TreePolicy ok :
-       {TreePolicy::uct, TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
-    p.tree_policy = ok;
-    CHECK_NOTHROW(p.validate());
-  }
+  p.playouts = 50;
+  p.depth = 3;
+  Mcts<NoInformation, Glider, LastChild> m(Glider{}, p, 1, 0);
+  const Decision d = m.decide(level_flight(), NoInformation{}, 0.0, 0);
+  CHECK(d.visits[0] == 1);
+  CHECK(d.visits[1] == 1);
+  CHECK(d.visits[2] == 48);
 }

@@ -35,8 +35,7 @@ struct SquaredExponentialPartial {
     gp_params.memory = task.configuration().memory;
     using Gp = GaussianProcess<SquaredExponentialKernel>;
     for (int g = 0; g < task.count(); ++g)
-      task.add(MctsPilot<Gp, D>(Gp(kernel, gp_params), task.dynamics(), task.config().planner,
-                                task.planner_seed(), task.next()));
+      task.add_mcts(Gp(kernel, gp_params));
   }
 };
 

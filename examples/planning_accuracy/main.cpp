@@ -45,25 +45,54 @@ struct SamplingRandomPilot {
   RandomPilot<Glider> random;
   PartialPredictor gp;
   void observe(double t, const Vec3& x, const Vec3& w) { gp.observe(t, x, w); }
-  int decide(const GliderState& s, double t, std::uint64_t k) const {
+  int decide(const GliderState& s, double t, std::uint64_t k) {
     return random.decide(s, t, k);
   }
 };
 
 struct Outcome {
-  MctsDecision d;
+  Decision d;
   double seconds = 0.0;
 };
 
-template <class P>
+// One decision of Mcts with the segment integrator Seg.
+template <class Seg, class P>
 Outcome plan(const Glider& glider, const MctsParams& mp, std::uint64_t seed, std::uint64_t id,
              const GliderState& s, const P& predictor, double t) {
-  Mcts<P> m(glider, mp, seed, id);
+  Mcts<P, Glider, Uct, Seg> m(glider, mp, seed, id);
   const auto c0 = std::chrono::steady_clock::now();
   Outcome o{m.decide(s, predictor, t, 0), 0.0};
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   return o;
 }
+
+// The planners compared: the reference (the predictor at every stage of
+// 10 RK4 steps), the coarse default (one RK4 step, the midpoint wind held)
+// and the fast one (the segment map and/or the wind grid).
+struct Planners {
+  MctsParams reference, coarse, fast;
+  bool map = true;
+
+  template <class P>
+  Outcome reference_plan(const Glider& g, std::uint64_t seed, std::uint64_t id,
+                         const GliderState& s, const P& w, double t) const {
+    return plan<PerStage>(g, reference, seed, id, s, w, t);
+  }
+  template <class P>
+  Outcome coarse_plan(const Glider& g, std::uint64_t seed, std::uint64_t id, const GliderState& s,
+                      const P& w, double t) const {
+    return plan<HeldWind<>>(g, coarse, seed, id, s, w, t);
+  }
+  template <class P>
+  Outcome fast_plan(const Glider& g, std::uint64_t seed, std::uint64_t id, const GliderState& s,
+                    const P& w, double t) const {
+    const bool grid = fast.wind_grid.spacing > 0.0;
+    if (map && grid) return plan<HeldWind<MappedFlow, GridLookup>>(g, fast, seed, id, s, w, t);
+    if (map) return plan<HeldWind<MappedFlow>>(g, fast, seed, id, s, w, t);
+    if (grid) return plan<HeldWind<IntegratedFlow, GridLookup>>(g, fast, seed, id, s, w, t);
+    return plan<HeldWind<>>(g, fast, seed, id, s, w, t);
+  }
+};
 
 struct Cell {
   int n = 0, agree_b = 0, agree_coarse = 0, agree_fast = 0;
@@ -75,7 +104,7 @@ struct Cell {
 };
 
 // |o's expected gain - A's value of o's move| / spread of A's root values.
-double relative_error(const MctsDecision& a, const MctsDecision& o) {
+double relative_error(const Decision& a, const Decision& o) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, va = 0.0;
   for (int c = 0; c < a.children; ++c) {
     lo = std::min(lo, a.values[c]);
@@ -117,13 +146,12 @@ int main(int argc, char** argv) {
     coarse.playouts = playouts;
     MctsParams reference = coarse;
     reference.segment_steps = glider.params().steps_per_decision();
-    reference.wind_sampling = WindSampling::per_stage;
     MctsParams fast = coarse;
-    fast.segment_map = map;
     fast.batch = batch;
     fast.wind_grid.spacing = grid;
     fast.validate();
     reference.validate();
+    const Planners planners{reference, coarse, fast, map};
     GpParams gp_params;
     gp_params.memory = memory;
     gp_params.validate();
@@ -154,7 +182,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < situations; ++i) {
         const auto id = static_cast<std::uint64_t>(i);
         flight.add(
-            SamplingRandomPilot{RandomPilot(glider, seed, id), PartialPredictor(table, gp_params)},
+            SamplingRandomPilot{RandomPilot<Glider>(glider, seed, id), PartialPredictor(table, gp_params)},
             initial_state(glider, wind.box_length(), seed, id));
       }
       flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
@@ -169,15 +197,15 @@ int main(int argc, char** argv) {
           if (which == 0) pilot.gp.observe(t, s.position, wind.velocity(s.position));
           Outcome a, b, c, f;
           if (which == 0) {
-            a = plan(glider, reference, seed, id, s, pilot.gp, t);
-            b = plan(glider, reference, seed + 1000003, id, s, pilot.gp, t);
-            c = plan(glider, coarse, seed, id, s, pilot.gp, t);
-            f = plan(glider, fast, seed, id, s, pilot.gp, t);
+            a = planners.reference_plan(glider, seed, id, s, pilot.gp, t);
+            b = planners.reference_plan(glider, seed + 1000003, id, s, pilot.gp, t);
+            c = planners.coarse_plan(glider, seed, id, s, pilot.gp, t);
+            f = planners.fast_plan(glider, seed, id, s, pilot.gp, t);
           } else {
-            a = plan(glider, reference, seed, id, s, full, t);
-            b = plan(glider, reference, seed + 1000003, id, s, full, t);
-            c = plan(glider, coarse, seed, id, s, full, t);
-            f = plan(glider, fast, seed, id, s, full, t);
+            a = planners.reference_plan(glider, seed, id, s, full, t);
+            b = planners.reference_plan(glider, seed + 1000003, id, s, full, t);
+            c = planners.coarse_plan(glider, seed, id, s, full, t);
+            f = planners.fast_plan(glider, seed, id, s, full, t);
           }
           const double eb = relative_error(a.d, b.d), ec = relative_error(a.d, c.d),
                        ef = relative_error(a.d, f.d);

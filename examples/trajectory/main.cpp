@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
                  n.state.position.x * l, n.state.position.y * l, n.state.position.z * l);
       }
       tree.commit();
-      const MctsDecision& d = pilot.last_decision();
+      const Decision& d = pilot.last_decision();
       std::fprintf(stderr, "  decision at %.1f s: move %+d, expected gain %.3f m, %d nodes\n",
                    first - 0.5 * interval, d.move, d.expected_gain * l, d.nodes);
     }

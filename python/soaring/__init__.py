@@ -39,7 +39,6 @@ from ._soaring import (  # noqa: F401
     SquaredExponentialKernel,
     TabulatedKernel,
     WindParams,
-    WindSampling,
     climb_rate,
     field_seed,
     get_max_threads,
@@ -56,7 +55,7 @@ __all__ = [
     "Glider", "GliderParams", "GliderState", "GpParams", "GustTerm", "InvalidArgument",
     "KolmogorovKernel", "LatticeKernel", "MctsChoice", "MctsParams", "Sailplane",
     "SailplaneParams", "SailplaneState", "Scales", "SquaredExponentialKernel",
-    "TabulatedKernel", "WindParams", "WindSampling", "climb_rate", "field_seed",
+    "TabulatedKernel", "WindParams", "climb_rate", "field_seed",
     "initial_state", "openmp", "partial_kernel_table", "fly", "glider_climb_rate",
     "set_num_threads", "get_max_threads", "track_columns",
 ]

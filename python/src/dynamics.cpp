@@ -150,9 +150,6 @@ void bind_dynamics(C& cls) {
 void register_dynamics(py::module_& m) {
   bind_enum<MctsChoice>(m, "MctsChoice",
                         {{"best_mean", MctsChoice::best_mean}, {"most_visited", MctsChoice::most_visited}});
-  bind_enum<WindSampling>(m, "WindSampling",
-                          {{"segment_midpoint", WindSampling::segment_midpoint},
-                           {"per_stage", WindSampling::per_stage}});
   bind_enum<GustTerm>(m, "GustTerm",
                       {{"residual", GustTerm::residual}, {"integrated", GustTerm::integrated}});
 
@@ -314,12 +311,10 @@ void register_dynamics(py::module_& m) {
       .def_readwrite("choice", &MctsParams::choice)
       .def_readwrite("reuse_subtree", &MctsParams::reuse_subtree)
       .def_readwrite("segment_steps", &MctsParams::segment_steps)
-      .def_readwrite("wind_sampling", &MctsParams::wind_sampling)
-      .def_readwrite("segment_map", &MctsParams::segment_map)
       .def_readwrite("batch", &MctsParams::batch);
   bind_params(mp,
               {"depth", "playouts", "exploration", "choice", "reuse_subtree", "segment_steps",
-               "wind_sampling", "segment_map", "batch"},
+               "batch"},
               [](const MctsParams& p) { p.validate(); });
   mp.def_static("paper", &MctsParams::paper).def_static("reference", &MctsParams::reference);
 

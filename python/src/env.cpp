@@ -205,7 +205,9 @@ class EnvCore final : public AnyEnv {
     std::vector<int> out(slots_.size(), 0);
     if (kind == "random") {
       for (std::ptrdiff_t g = 0; g < count; ++g)
-        out[g] = RandomPolicy<D>(dynamics_, field_seed_, ids_[g]).decide(flight_->state(g), k);
+        out[g] = RandomPlanner<D>(dynamics_, field_seed_, ids_[g])
+                     .decide(flight_->state(g), NoInformation{}, 0.0, k)
+                     .move;
       return out;
     }
     if (kind == "partial") {

@@ -65,23 +65,23 @@ std::string_view choice_name(MctsChoice c) noexcept {
   return c == MctsChoice::most_visited ? "most-visited" : "best-mean";
 }
 
-TreePolicy parse_tree_policy(std::string_view s) {
+TreePolicyKind parse_tree_policy(std::string_view s) {
   const std::string t = detail::study::trim(s);
   if (t == "uct")
-    return TreePolicy::uct;
+    return TreePolicyKind::uct;
   if (t == "proportional")
-    return TreePolicy::proportional;
+    return TreePolicyKind::proportional;
   if (t == "proportional-flt-min")
-    return TreePolicy::proportional_flt_min;
+    return TreePolicyKind::proportional_flt_min;
   detail::throw_invalid("tree-policy", t.empty() ? std::string("\"\"") : t,
                         "uct, proportional or proportional-flt-min");
 }
 
-std::string_view tree_policy_name(TreePolicy p) noexcept {
+std::string_view tree_policy_name(TreePolicyKind p) noexcept {
   switch (p) {
-    case TreePolicy::proportional:
+    case TreePolicyKind::proportional:
       return "proportional";
-    case TreePolicy::proportional_flt_min:
+    case TreePolicyKind::proportional_flt_min:
       return "proportional-flt-min";
     default:
       return "uct";
@@ -249,10 +249,9 @@ void StudyConfig::validate() const {
           "an integer in [1, 200]");
   require(planner.batch >= 1 && planner.batch <= MctsParams::max_batch, "batch", planner.batch,
           "an integer in [1, 64]");
-  require(planner.tree_policy == TreePolicy::uct ||
-              planner.tree_policy == TreePolicy::proportional ||
-              planner.tree_policy == TreePolicy::proportional_flt_min,
-          "tree-policy", static_cast<int>(planner.tree_policy),
+  require(tree_policy == TreePolicyKind::uct || tree_policy == TreePolicyKind::proportional ||
+              tree_policy == TreePolicyKind::proportional_flt_min,
+          "tree-policy", static_cast<int>(tree_policy),
           "uct, proportional or proportional-flt-min");
   require(std::isfinite(planner.wind_grid.spacing) && planner.wind_grid.spacing >= 0.0,
           "wind-grid", planner.wind_grid.spacing, "a finite number of metres >= 0 (0: off)");

@@ -144,7 +144,7 @@ std::string to_toml(const StudyConfig& c) {
   // same as before the key existed, so earlier runs still --resume.
   // The planner's approximations only when one is on (the same reason).
   std::string planner_keys;
-  if (c.planner.segment_map)
+  if (c.segment_map)
     planner_keys += "segment-map = true\n";
   if (c.planner.batch != 1)
     planner_keys += "batch = " + std::to_string(c.planner.batch) + "\n";
@@ -152,9 +152,8 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "wind-grid = " + detail::study::shortest(c.planner.wind_grid.spacing) + "\n";
   if (c.planner.choice != MctsChoice::best_mean)
     planner_keys += "choice = \"" + std::string(choice_name(c.planner.choice)) + "\"\n";
-  if (c.planner.tree_policy != TreePolicy::uct)
-    planner_keys +=
-        "tree-policy = \"" + std::string(tree_policy_name(c.planner.tree_policy)) + "\"\n";
+  if (c.tree_policy != TreePolicyKind::uct)
+    planner_keys += "tree-policy = \"" + std::string(tree_policy_name(c.tree_policy)) + "\"\n";
   if (c.planner.reuse_subtree)
     planner_keys += "reuse-subtree = true\n";
   if (!c.series)

@@ -35,9 +35,7 @@ void add_partial_gliders(TaskGliders<D>& task, const K& table) {
   GpParams gp_params;
   gp_params.memory = task.configuration().memory;
   for (int g = 0; g < task.count(); ++g)
-    task.add(MctsPilot<GaussianProcess<K>, D>(GaussianProcess<K>(table, gp_params),
-                                              task.dynamics(), task.config().planner,
-                                              task.planner_seed(), task.next()));
+    task.add_mcts(GaussianProcess<K>(table, gp_params));
 }
 
 struct PartialKind {
@@ -79,8 +77,7 @@ void add_full_gliders(TaskGliders<D>& task) {
       task.wind(), full_information_params(task.dynamics(), task.config().planner));
   task.on_decision([&full](const FourierWind& f) { full.update(f); });
   for (int g = 0; g < task.count(); ++g)
-    task.add(SharedMctsPilot<P, D>(full, task.dynamics(), task.config().planner,
-                                   task.planner_seed(), task.next()));
+    task.add_shared_mcts(full);
 }
 
 struct FullKind {

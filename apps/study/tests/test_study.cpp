@@ -749,7 +749,7 @@ TEST_CASE("the planner's approximations are written to config.toml only when on"
   CHECK(plain.find("segment-map") == std::string::npos);
   CHECK(plain.find("batch") == std::string::npos);
   CHECK(plain.find("wind-grid") == std::string::npos);
-  c.planner.segment_map = true;
+  c.segment_map = true;
   c.planner.batch = 8;
   c.planner.wind_grid.spacing = 10.0;
   CHECK(rejected_key(c) == "");
@@ -780,14 +780,14 @@ TEST_CASE(
     "numbers") {
   // The names parse to the policies and back; the default (uct) is not
   // written, so earlier runs' config.toml stay the same bytes.
-  CHECK(parse_tree_policy("uct") == TreePolicy::uct);
-  CHECK(parse_tree_policy(" proportional ") == TreePolicy::proportional);
-  CHECK(parse_tree_policy("proportional-flt-min") == TreePolicy::proportional_flt_min);
+  CHECK(parse_tree_policy("uct") == TreePolicyKind::uct);
+  CHECK(parse_tree_policy(" proportional ") == TreePolicyKind::proportional);
+  CHECK(parse_tree_policy("proportional-flt-min") == TreePolicyKind::proportional_flt_min);
   StudyConfig c = tiny();
-  CHECK(c.planner.tree_policy == TreePolicy::uct);
+  CHECK(c.tree_policy == TreePolicyKind::uct);
   CHECK(to_toml(c).find("tree-policy") == std::string::npos);
-  for (const TreePolicy p : {TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
-    c.planner.tree_policy = p;
+  for (const TreePolicyKind p : {TreePolicyKind::proportional, TreePolicyKind::proportional_flt_min}) {
+    c.tree_policy = p;
     CHECK(rejected_key(c) == "");
     const std::string toml = to_toml(c);
     CAPTURE(toml);
@@ -812,7 +812,7 @@ TEST_CASE(
     CHECK(what.find("greedy") != std::string::npos);
     CHECK(what.find("uct, proportional or proportional-flt-min") != std::string::npos);
   }
-  c.planner.tree_policy = static_cast<TreePolicy>(5);
+  c.tree_policy = static_cast<TreePolicyKind>(5);
   CHECK(rejected_key(c) == "tree-policy");
   // A tiny task flown with each policy: the planning gliders (partial and
   // full information) make other decisions, so their results differ from
@@ -822,9 +822,9 @@ TEST_CASE(
   c.validate();
   const Task task = tasks(c).front();
   std::vector<std::vector<GliderResult>> results;
-  for (const TreePolicy p :
-       {TreePolicy::uct, TreePolicy::proportional, TreePolicy::proportional_flt_min}) {
-    c.planner.tree_policy = p;
+  for (const TreePolicyKind p :
+       {TreePolicyKind::uct, TreePolicyKind::proportional, TreePolicyKind::proportional_flt_min}) {
+    c.tree_policy = p;
     results.push_back(run_task(c, task).gliders);
   }
   CHECK(results[1] != results[0]);

@@ -31,7 +31,7 @@ enum class RngDomain : std::uint64_t {
   glider_initial = 0x474c4944494e4954ULL,
   policy = 0x504f4c4943590000ULL,
   planner = 0x504c414e4e455200ULL,
-  tree_policy = 0x5452454550434c59ULL,  // the proportional tree policies' draws (plan/mcts/)
+  tree_policy = 0x5452454550434c59ULL,  // the randomised tree policies' draws (plan/mcts/)
   user = 0x5553455200000000ULL,
 };
 

@@ -24,7 +24,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/bank.hpp"
 #include "soaring/dynamics/concepts.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/integrators.hpp"
 
 namespace soaring {
 
@@ -98,8 +98,9 @@ class Glider {
     return point_mass_energy(s.position, s.velocity, w);
   }
 
-  // One RK4 step of length h from time t (dynamics/rk4.hpp); wind(x, t) ->
-  // Vec3 gives the wind at each stage.
+  // One RK4 step of length h from time t (dynamics/integrators.hpp; other
+  // integrators: integrate_step_with<I>); wind(x, t) -> Vec3 gives the wind
+  // at each stage.
   template <class WindAt>
   [[nodiscard]] GliderState step(const GliderState& s, double t, double h, WindAt&& wind) const {
     return rk4_step(*this, s, t, h, wind);
@@ -110,16 +111,6 @@ class Glider {
   [[nodiscard]] GliderState step(const GliderState& s, double t, double h, Sampler&& sample,
                                  EnergyBudget& budget) const {
     return rk4_step(*this, s, t, h, sample, budget);
-  }
-
-  // Explicit Euler, for comparison only: biased in turns (docs/dynamics.md).
-  template <class WindAt>
-  [[nodiscard]] GliderState euler_step(const GliderState& s, double t, double h,
-                                       WindAt&& wind) const {
-    GliderState out = s;
-    out.position += s.velocity * h;
-    out.velocity += acceleration(s.velocity, wind(s.position, t), s.bank) * h;
-    return out;
   }
 
   // ---- controls (Dynamics) ----

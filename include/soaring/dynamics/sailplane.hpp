@@ -34,7 +34,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/bank.hpp"
 #include "soaring/dynamics/concepts.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/integrators.hpp"
 
 namespace soaring {
 
@@ -184,7 +184,7 @@ class Sailplane {
     return point_mass_energy(s.position, s.velocity, w);
   }
 
-  // One RK4 step of length h from time t (dynamics/rk4.hpp).
+  // One RK4 step of length h from time t (dynamics/integrators.hpp).
   template <class WindAt>
   [[nodiscard]] SailplaneState step(const SailplaneState& s, double t, double h,
                                     WindAt&& wind) const {

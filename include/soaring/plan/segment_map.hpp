@@ -11,8 +11,8 @@
 //     v(T) = R (a, b, c),   r(T) = r(0) + R (dx, dy, dz) + w T,
 // R the rotation by the start heading. Per control index the map stores
 // (a, b, c, dx, dy, dz) on a grid in (v_h, v_z), built lazily from the
-// exact flow (`substeps` RK4 steps of the one RK4), and interpolates it by
-// bicubic Catmull-Rom. Starts outside the grid return false: the caller
+// exact flow (`substeps` classical RK4 steps, whatever the model's own
+// integrator), and interpolates it by bicubic Catmull-Rom. Starts outside the grid return false: the caller
 // integrates them (the planner falls back to RK4).
 //
 // The grid spans airspeeds from speed_min to speed_max (in units of the
@@ -30,7 +30,7 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/concepts.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/integrators.hpp"
 #include "soaring/wind/interpolation.hpp"
 
 namespace soaring {
@@ -75,7 +75,7 @@ class SegmentMap {
   SegmentMap(const D& d, double duration, const SegmentMapParams& params = {})
       : d_(d), params_((params.validate(), params)), duration_(duration) {
     detail::require_positive(duration, "SegmentMap duration");
-    const State cruise = d_.start(Vec3{}, 0.0, InitialCondition::paper, 0.0);
+    const State cruise = start_state(d_, Vec3{}, 0.0, InitialCondition::paper, 0.0);
     const double v = norm(cruise.velocity);
     vh0_ = params_.speed_min * v;
     vh_step_ = (params_.speed_max - params_.speed_min) * v / params_.speed_cells;

@@ -1,6 +1,6 @@
 #pragma once
 // The no-information predictor (docs/flight.md): believes the wind is zero
-// everywhere, with the prior variance. Paired with RandomPolicy it is the
+// everywhere, with the prior variance. Paired with RandomPlanner it is the
 // random glider, the lower bound of the study.
 
 #include <cmath>

@@ -13,7 +13,8 @@
 //      FullInformation predictor's update(field)), then every pilot decides
 //      its bank move (OpenMP over gliders);
 //   4. every record_interval a row per glider is recorded;
-//   5. all gliders take one RK4 step (dynamics/rk4.hpp) in the exact wind:
+//   5. all gliders take one step of the dynamics' integrator (RK4 unless the
+//      model names another, dynamics/integrators.hpp) in the exact wind:
 //      the field is evaluated at every stage of every glider in one batch
 //      (the mode sum reads the modes once per batch). The drag
 //      (Dynamics::drag_power) and updraft w_z components are integrated with
@@ -46,7 +47,7 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/dynamics/integrators.hpp"
 #include "soaring/sim/pilots.hpp"
 #include "soaring/wind/concepts.hpp"
 
@@ -119,7 +120,7 @@ typename D::State initial_state(const D& dynamics, double box_length, std::uint6
                       detail::u01_closed_open(b[2])} *
                  box_length;
   const double heading = 2.0 * std::numbers::pi * detail::u01_closed_open(b[3]);
-  return dynamics.start(x, heading, kind, detail::u01_closed_open(b2[0]));
+  return start_state(dynamics, x, heading, kind, detail::u01_closed_open(b2[0]));
 }
 
 template <WindField Field, Dynamics D, Pilot... Pilots>
@@ -129,6 +130,7 @@ class Flight {
 
  public:
   using State = typename D::State;
+  using Step = typename integrator_t<D>::template Step<State>;
   using AnyPilot = std::variant<Pilots...>;
   static constexpr bool has_jets = WindFieldWithJets<Field>;
 
@@ -160,7 +162,7 @@ class Flight {
   std::size_t add(AnyPilot pilot, const State& start) {
     detail::require(n_ == 0, "Flight::add", static_cast<double>(n_),
                     "before the first run() (step 0)");
-    dynamics_.validate(start);
+    validate_state(dynamics_, start);
     pilots_.push_back(std::move(pilot));
     states_.push_back(start);
     budgets_.emplace_back();
@@ -264,7 +266,7 @@ class Flight {
       try {
         State& s = states_[i];
         const int move = std::visit([&](auto& p) { return int(p.decide(s, t, k)); }, pilots_[i]);
-        detail::require(dynamics_.allowed(s, move), "Flight pilot move", move,
+        detail::require(is_allowed(dynamics_, s, move), "Flight pilot move", move,
                         "a move the dynamics allows from the glider's state");
         dynamics_.apply(s, move);
       } catch (...) {
@@ -284,11 +286,11 @@ class Flight {
       if (!integrate_gust_) b.gust = eps - start_energy_[i] - b.drag - b.updraft;
       tracks_[i].push_back(FlightRow{t, s.position.x * length_, s.position.y * length_,
                                      s.position.z * length_,
-                                     dynamics_.bank(s) * 180.0 / std::numbers::pi,
+                                     record_bank(dynamics_, s) * 180.0 / std::numbers::pi,
                                      eps * length_, b.drag * length_, b.updraft * length_,
                                      b.gust * length_, wind_now_[i].x * velocity_,
                                      wind_now_[i].y * velocity_, wind_now_[i].z * velocity_,
-                                     dynamics_.lift_coefficient(s)});
+                                     record_lift_coefficient(dynamics_, s)});
     }
   }
 
@@ -300,7 +302,7 @@ class Flight {
     field_->velocities(points_, out);
   }
 
-  // One RK4 step of every glider in the exact (frozen over the step) wind,
+  // One integrator step of every glider in the exact (frozen over the step) wind,
   // the stages of all gliders in lockstep so that each stage's winds are one
   // batch.
   void step() {
@@ -313,7 +315,7 @@ class Flight {
     }
     stage_r_.resize(g);
     stage_w_.resize(g);
-    for (int st = 0; st < 4; ++st) {
+    for (int st = 0; st < Step::stages; ++st) {
       for (std::size_t i = 0; i < g; ++i) stage_r_[i] = steps_[i].position();
       if constexpr (has_jets) {
         if (integrate_gust_) {
@@ -364,7 +366,7 @@ class Flight {
   // Scratch, reused every step.
   std::vector<Vec3> points_, wind_now_, old_wind_, stage_r_, stage_w_;
   std::vector<WindJet> jets_;
-  std::vector<Rk4Step<State>> steps_;
+  std::vector<Step> steps_;
   std::vector<typename D::Control> controls_;
   std::vector<std::exception_ptr> errors_;
 };

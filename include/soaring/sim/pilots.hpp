@@ -9,20 +9,28 @@
 //   | p.observe(t, x, w)   | -    | the glider measured wind w at (t, x)            |
 //   | p.decide(s, t, k)    | int  | the move of decision k from state s at time t   |
 //
-// Models: RandomPilot<D> (the random glider), MctsPilot<P, D> (a planner with
-// its own predictor, e.g. a GaussianProcess: the partial-information glider)
-// and SharedMctsPilot<P, D> (a planner reading a predictor shared by every
-// glider in the field, e.g. FullInformation, which the Flight refreshes once
-// per decision through Flight::on_decision).
+// PlannerPilot<Pl, Holding> flies any Planner (plan/concepts.hpp) with its
+// predictor. OwnPredictor (the default): the pilot owns a predictor and
+// feeds it the glider's samples, e.g. a GaussianProcess (the
+// partial-information glider). SharedPredictor: the pilot reads a predictor
+// owned elsewhere and shared by the gliders of a field, e.g. FullInformation,
+// which the Flight refreshes once per decision through Flight::on_decision;
+// it ignores the samples and must outlive the pilot. The study's gliders:
+//
+//   RandomPilot<D>          = PlannerPilot<RandomPlanner<D>>   (NoInformation)
+//   MctsPilot<P, D, T>      = PlannerPilot<Mcts<P, D, T>>
+//   SharedMctsPilot<P, D, T> = PlannerPilot<Mcts<P, D, T>, SharedPredictor>
 
 #include <concepts>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
+#include "soaring/plan/concepts.hpp"
 #include "soaring/plan/mcts.hpp"
-#include "soaring/plan/random_policy.hpp"
+#include "soaring/plan/random_planner.hpp"
 
 namespace soaring {
 
@@ -34,73 +42,72 @@ concept Pilot = Dynamics<typename P::dynamics_type> &&
                   { p.decide(s, t, k) } -> std::convertible_to<int>;
                 };
 
-// Uniformly random moves (RandomPolicy): the lower bound of the study.
+// How a PlannerPilot holds its planner's predictor.
+struct OwnPredictor {};
+struct SharedPredictor {};
+
+template <Planner Pl, class Holding = OwnPredictor>
+  requires std::same_as<Holding, OwnPredictor> || std::same_as<Holding, SharedPredictor>
+class PlannerPilot {
+ public:
+  using planner_type = Pl;
+  using predictor_type = typename Pl::predictor_type;
+  using dynamics_type = typename Pl::dynamics_type;
+  static constexpr bool shared = std::same_as<Holding, SharedPredictor>;
+
+  // The predictor (owned: moved in; shared: referred to), then the planner's
+  // constructor arguments.
+  template <class... A>
+    requires std::constructible_from<Pl, A...>
+  PlannerPilot(std::conditional_t<shared, const predictor_type&, predictor_type> predictor,
+               A&&... planner_args)
+      : predictor_(hold(predictor)), planner_(std::forward<A>(planner_args)...) {}
+  // A default-constructed predictor of its own (NoInformation for the random
+  // planner), then the planner's constructor arguments.
+  template <class... A>
+    requires(!shared && std::default_initializable<predictor_type> &&
+             std::constructible_from<Pl, A...>)
+  explicit PlannerPilot(A&&... planner_args) : planner_(std::forward<A>(planner_args)...) {}
+
+  void observe(double t, const Vec3& x, const Vec3& w) {
+    if constexpr (!shared) predictor_.observe(t, x, w);
+  }
+  int decide(const typename dynamics_type::State& s, double t, std::uint64_t k) {
+    last_ = planner_.decide(s, predictor(), t, k);
+    return last_.move;
+  }
+
+  [[nodiscard]] const predictor_type& predictor() const noexcept {
+    if constexpr (shared)
+      return *predictor_;
+    else
+      return predictor_;
+  }
+  [[nodiscard]] const Pl& planner() const noexcept { return planner_; }
+  [[nodiscard]] const Decision& last_decision() const noexcept { return last_; }
+
+ private:
+  using Stored = std::conditional_t<shared, const predictor_type*, predictor_type>;
+  static Stored hold(std::conditional_t<shared, const predictor_type&, predictor_type>& p) {
+    if constexpr (shared)
+      return &p;
+    else
+      return std::move(p);
+  }
+
+  Stored predictor_{};
+  Pl planner_;
+  Decision last_{};
+};
+
 template <Dynamics D = Glider>
-class RandomPilot {
- public:
-  using dynamics_type = D;
-  RandomPilot(const D& dynamics, std::uint64_t seed, std::uint64_t glider)
-      : policy_(dynamics, seed, glider) {}
-  void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  [[nodiscard]] int decide(const typename D::State& s, double /*t*/,
-                           std::uint64_t k) const noexcept {
-    return policy_.decide(s, k);
-  }
-
- private:
-  RandomPolicy<D> policy_;
-};
-
-// MCTS with a predictor of its own (it observes every sample).
-template <class P, Dynamics D = Glider>
-class MctsPilot {
- public:
-  using dynamics_type = D;
-  MctsPilot(P predictor, const D& dynamics, const MctsParams& params, std::uint64_t seed,
-            std::uint64_t glider)
-      : predictor_(std::move(predictor)), planner_(dynamics, params, seed, glider) {}
-
-  void observe(double t, const Vec3& x, const Vec3& w) { predictor_.observe(t, x, w); }
-  int decide(const typename D::State& s, double t, std::uint64_t k) {
-    last_ = planner_.decide(s, predictor_, t, k);
-    return last_.move;
-  }
-
-  [[nodiscard]] const P& predictor() const noexcept { return predictor_; }
-  [[nodiscard]] const Mcts<P, D>& planner() const noexcept { return planner_; }
-  [[nodiscard]] const MctsDecision& last_decision() const noexcept { return last_; }
-
- private:
-  P predictor_;
-  Mcts<P, D> planner_;
-  MctsDecision last_{};
-};
-
-// MCTS reading a predictor owned elsewhere (shared by the gliders of a
-// field); it ignores the glider's own samples. The predictor must outlive
-// the pilot.
-template <class P, Dynamics D = Glider>
-class SharedMctsPilot {
- public:
-  using dynamics_type = D;
-  SharedMctsPilot(const P& predictor, const D& dynamics, const MctsParams& params,
-                  std::uint64_t seed, std::uint64_t glider)
-      : predictor_(&predictor), planner_(dynamics, params, seed, glider) {}
-
-  void observe(double /*t*/, const Vec3& /*x*/, const Vec3& /*w*/) noexcept {}
-  int decide(const typename D::State& s, double t, std::uint64_t k) {
-    last_ = planner_.decide(s, *predictor_, t, k);
-    return last_.move;
-  }
-
-  [[nodiscard]] const P& predictor() const noexcept { return *predictor_; }
-  [[nodiscard]] const Mcts<P, D>& planner() const noexcept { return planner_; }
-  [[nodiscard]] const MctsDecision& last_decision() const noexcept { return last_; }
-
- private:
-  const P* predictor_;
-  Mcts<P, D> planner_;
-  MctsDecision last_{};
-};
+using RandomPilot = PlannerPilot<RandomPlanner<D>>;
+// RandomPilot(dynamics, seed, glider) deduces the dynamics.
+template <Dynamics D>
+PlannerPilot(const D&, std::uint64_t, std::uint64_t) -> PlannerPilot<RandomPlanner<D>>;
+template <class P, Dynamics D = Glider, class Tree = Uct>
+using MctsPilot = PlannerPilot<Mcts<P, D, Tree>>;
+template <class P, Dynamics D = Glider, class Tree = Uct>
+using SharedMctsPilot = PlannerPilot<Mcts<P, D, Tree>, SharedPredictor>;
 
 }  // namespace soaring

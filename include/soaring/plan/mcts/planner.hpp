@@ -7,7 +7,7 @@
 // stay inside), each node one planned segment of one decision interval. A
 // playout descends from the root by UCT,
 //   U(A, a) = V(A + a) + 2 C sqrt(2 ln(sum_b N(A, b)) / N(A, a)),
-// or by a proportional draw (MctsParams::tree_policy, mcts/selection.hpp),
+// or by another tree policy (the type Tree, mcts/selection.hpp),
 // creates one new node (children are tried in the order of Dynamics::moves,
 // -1, 0, +1 for the Glider, before the policy chooses among them),
 // completes the path to depth d with uniformly random allowed moves, and
@@ -16,15 +16,11 @@
 // running mean into every node on the path. The move taken is the root child
 // with the highest mean (MctsChoice::best_mean, the default) or the most visits.
 //
-// Planning integration (MctsParams::segment_steps, wind_sampling): by default
-// a segment is one RK4 step of the whole decision interval, with the
-// predicted wind held at its value at the segment's midpoint time and the
-// straight-line midpoint position x + u dt / 2 (docs/planning.md measures
-// this against fine per-stage integration). The planner reaches the
-// predictor through its plan for the d midpoint times of a decision
-// (predict/planning.hpp), built once per decision; the fine path calls
-// predict(t, x) at every stage. Every segment is integrated by the one RK4
-// (dynamics/rk4.hpp) with the dynamics' rates.
+// Planned segments (the type Seg, mcts/segments.hpp): by default a segment
+// is one step of the dynamics' integrator over the whole decision interval,
+// with the predicted wind held at its value at the segment's midpoint time
+// and the straight-line midpoint position x + u dt / 2 (docs/planning.md
+// measures this against fine per-stage integration).
 //
 // Storage: nodes live in one vector reused across decisions (no allocation
 // per playout once it has grown to the tree size); each node caches its end
@@ -46,7 +42,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -55,38 +50,30 @@
 #include "soaring/core/vec.hpp"
 #include "soaring/dynamics/concepts.hpp"
 #include "soaring/dynamics/glider.hpp"
-#include "soaring/dynamics/rk4.hpp"
+#include "soaring/plan/concepts.hpp"
 #include "soaring/plan/mcts/params.hpp"
+#include "soaring/plan/mcts/segments.hpp"
 #include "soaring/plan/mcts/selection.hpp"
-#include "soaring/plan/segment_map.hpp"
-#include "soaring/plan/wind_grid.hpp"
 #include "soaring/predict/concepts.hpp"
-#include "soaring/predict/planning.hpp"
 
 namespace soaring {
 
-namespace detail {
-// The planner's segment map, for the models that allow one.
-template <class D, bool = AirRelativeDynamics<D>>
-struct segment_map_slot {
-  using type = std::nullptr_t;
-};
-template <class D>
-struct segment_map_slot<D, true> {
-  using type = std::optional<SegmentMap<D>>;
-};
-}  // namespace detail
-
-template <class P, class D = Glider>
+template <class P, class D = Glider, class Tree = Uct, class Seg = HeldWind<>>
 class Mcts {
   static_assert(Predictor<P>,
                 "Mcts<P, D>: P must model soaring::Predictor (observe, predict, variance)");
   static_assert(Dynamics<D>,
                 "Mcts<P, D>: D must model soaring::Dynamics (dynamics/concepts.hpp)");
+  static_assert(TreePolicy<Tree>,
+                "Mcts<P, D, Tree>: Tree must model soaring::TreePolicy (plan/mcts/selection.hpp)");
 
  public:
   using State = typename D::State;
   using Node = MctsNode<State>;
+  using dynamics_type = D;
+  using predictor_type = P;
+  using tree_policy = Tree;
+  using segment_policy = Seg;
 
   Mcts(const D& dynamics, const MctsParams& params, std::uint64_t seed, std::uint64_t glider)
       : dynamics_(dynamics),
@@ -94,14 +81,9 @@ class Mcts {
         rng_(seed, RngDomain::planner),
         draw_rng_(seed, RngDomain::tree_policy),
         glider_(glider),
-        tables_(params_.playouts) {
-    interval_ = dynamics_.scales().time_to_nd(dynamics_.decision_interval());
-    if constexpr (AirRelativeDynamics<D>)
-      if (params_.segment_map) map_.emplace(dynamics_, interval_, params_.map);
-    grid_spacing_ = dynamics_.scales().length_to_nd(params_.wind_grid.spacing);
-    detail::require(!params_.segment_map || AirRelativeDynamics<D>, "MctsParams.segment_map",
-                    params_.segment_map, "false for dynamics that are not AirRelativeDynamics");
-  }
+        tree_(params_),
+        interval_(dynamics_.scales().time_to_nd(dynamics_.decision_interval())),
+        segments_(dynamics_, params_, interval_) {}
 
   [[nodiscard]] const MctsParams& params() const noexcept { return params_; }
   [[nodiscard]] const D& dynamics() const noexcept { return dynamics_; }
@@ -109,8 +91,8 @@ class Mcts {
   // Plans from state s at time t (non-dimensional) with the predictor's wind
   // and returns the move. `decision` numbers the decisions of this glider (it
   // keys the random moves).
-  MctsDecision decide(const State& s, const P& predictor, double t, std::uint64_t decision) {
-    dynamics_.validate(s);
+  Decision decide(const State& s, const P& predictor, double t, std::uint64_t decision) {
+    validate_state(dynamics_, s);
     detail::require(std::isfinite(t), "Mcts::decide t", t, "a finite time");
     ++stamp_;
     prepare(predictor, t, s);
@@ -144,7 +126,7 @@ class Mcts {
       nodes_[i].child_count = meta_[i].child_count;
     }
 
-    MctsDecision out;
+    Decision out;
     const Node& r = nodes_[0];
     int best = -1;
     for (int c = 0; c < r.child_count; ++c) {
@@ -178,7 +160,7 @@ class Mcts {
   // be allowed where it is made.
   [[nodiscard]] double evaluate(const State& s, const P& predictor, double t,
                                 std::span<const int> moves) {
-    dynamics_.validate(s);
+    validate_state(dynamics_, s);
     detail::require(moves.size() <= static_cast<std::size_t>(params_.depth),
                     "Mcts::evaluate moves.size()", static_cast<double>(moves.size()),
                     "<= MctsParams.depth");
@@ -187,7 +169,7 @@ class Mcts {
     State x = s;
     double end = start;
     for (std::size_t k = 0; k < moves.size(); ++k) {
-      detail::require(dynamics_.allowed(x, moves[k]), "Mcts::evaluate move", moves[k],
+      detail::require(is_allowed(dynamics_, x, moves[k]), "Mcts::evaluate move", moves[k],
                       "a move the dynamics allows from the state reached");
       dynamics_.apply(x, moves[k]);
       end = fly_segment(static_cast<int>(k), x);
@@ -202,44 +184,12 @@ class Mcts {
   [[nodiscard]] double start_energy() const noexcept { return start_energy_; }
 
  private:
-  // The plan for this decision's segment midpoint times (predict/planning.hpp).
   void prepare(const P& predictor, double t, const State& s) {
-    t0_ = t;
-    predictor_ = &predictor;
-    if (params_.wind_sampling != WindSampling::segment_midpoint) return;
-    const auto d = static_cast<std::size_t>(params_.depth);
-    times_.resize(d);
-    for (std::size_t k = 0; k < d; ++k) times_[k] = t + (static_cast<double>(k) + 0.5) * interval_;
-    plan_into(predictor, times_, plan_);
-    if (grid_spacing_ > 0.0)
-      grid_.reset(plan_, d, s.position, norm(s.velocity), interval_, grid_spacing_,
-                  params_.wind_grid.reach_factor);
+    segments_.prepare(predictor, t, s);
   }
-
-  [[nodiscard]] Vec3 segment_wind(int k, const Vec3& x) {
-    const auto kk = static_cast<std::size_t>(k);
-    return grid_spacing_ > 0.0 ? grid_.predict(kk, x) : plan_[kk].predict(x);
-  }
-
-  // Integrates segment k (from time t0 + k interval) with the controls of
-  // `s`, which holds the start state and receives the end state; returns the
-  // end energy.
-  double fly_segment(int k, State& s) {
-    const int steps = params_.segment_steps;
-    const double h = interval_ / steps;
-    if (params_.wind_sampling == WindSampling::segment_midpoint) {
-      const Vec3 w = segment_wind(k, s.position + s.velocity * (0.5 * interval_));
-      if constexpr (AirRelativeDynamics<D>)
-        if (map_ && map_->fly(s, w)) return dynamics_.energy(s, w);
-      const auto held = [&w](const Vec3&, double) { return w; };
-      for (int i = 0; i < steps; ++i) s = rk4_step(dynamics_, s, 0.0, h, held);
-      return dynamics_.energy(s, w);
-    }
-    double t = t0_ + k * interval_;
-    const auto wind = [this](const Vec3& x, double tt) { return predictor_->predict(tt, x); };
-    for (int i = 0; i < steps; ++i, t += h) s = rk4_step(dynamics_, s, t, h, wind);
-    return dynamics_.energy(s, predictor_->predict(t0_ + (k + 1) * interval_, s.position));
-  }
+  // Segment k with the controls of s (the start state in, the end state
+  // out); returns the end energy.
+  double fly_segment(int k, State& s) { return segments_.fly(dynamics_, k, s); }
 
   // (Re)computes a node's cached end state from its parent's.
   void refresh(int index) {
@@ -310,11 +260,10 @@ class Mcts {
     const auto i = static_cast<std::size_t>(index);
     const Hot* ch = hot_.data() + hot_[i].first_child;
     const int count = meta_[i].child_count;
-    if (params_.tree_policy == TreePolicy::uct)
-      return hot_[i].first_child + uct_child(ch, count, params_.exploration, tables_);
-    const double u =
-        detail::u01_closed_open(draw_rng_.bits(glider_, decision, p, meta_[i].depth)[0]);
-    return hot_[i].first_child + proportional_child(params_.tree_policy, ch, count, u);
+    const auto draw = [&] {
+      return detail::u01_closed_open(draw_rng_.bits(glider_, decision, p, meta_[i].depth)[0]);
+    };
+    return hot_[i].first_child + tree_.select(ch, count, draw);
   }
 
   // Selection and expansion from the root: appends the path's nodes to
@@ -440,8 +389,9 @@ class Mcts {
   MctsParams params_;
   CounterRng rng_, draw_rng_;  // the completions' moves; the tree policy's draws
   std::uint64_t glider_;
-  UctTables tables_;
+  Tree tree_;
   double interval_ = 0.5;
+  typename Seg::template Segments<P, D> segments_;
   // The search's hot statistics, parallel to nodes_ (small, so that the
   // selection's reads of a node's children stay in cache).
   struct Hot {
@@ -459,13 +409,6 @@ class Mcts {
   std::vector<int> path_;  // the paths of the playouts in flight, one after another
   std::array<std::size_t, MctsParams::max_batch + 1> path_start_{};
   std::array<Lane, MctsParams::max_batch> lanes_{};
-  std::vector<double> times_;
-  plan_t<P> plan_;
-  WindGrid<plan_t<P>> grid_;
-  double grid_spacing_ = 0.0;  // non-dimensional; 0: no grid
-  typename detail::segment_map_slot<D>::type map_{};
-  const P* predictor_ = nullptr;
-  double t0_ = 0.0;
   double start_energy_ = 0.0;
   std::uint32_t stamp_ = 0;
   int chosen_ = -1;

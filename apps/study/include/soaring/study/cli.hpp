@@ -348,7 +348,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
     if (o_depth->count())
       config.planner.depth = integer("depth", depth);
     if (o_map->count())
-      config.planner.segment_map = segment_map;
+      config.segment_map = segment_map;
     if (o_batch->count())
       config.planner.batch = integer("batch", batch);
     if (o_grid->count())
@@ -362,7 +362,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
     if (o_choice->count())
       config.planner.choice = parse_choice(choice);
     if (o_tree_policy->count())
-      config.planner.tree_policy = parse_tree_policy(tree_policy);
+      config.tree_policy = parse_tree_policy(tree_policy);
     if (o_reuse->count())
       config.planner.reuse_subtree = reuse_subtree;
     if (o_update->count())

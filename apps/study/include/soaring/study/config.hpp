@@ -31,10 +31,48 @@ enum class DynamicsKind { glider, sailplane };
 // Parses "best-mean" or "most-visited" (key choice).
 [[nodiscard]] MctsChoice parse_choice(std::string_view s);
 [[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
-// Parses "uct", "proportional" or "proportional-flt-min" (key tree-policy,
-// MctsParams::tree_policy).
-[[nodiscard]] TreePolicy parse_tree_policy(std::string_view s);
-[[nodiscard]] std::string_view tree_policy_name(TreePolicy p) noexcept;
+// The planner's tree policy (key tree-policy): the value names one of the
+// tree policy types of plan/mcts/selection.hpp (with_tree_policy).
+enum class TreePolicyKind { uct, proportional, proportional_flt_min };
+// Parses "uct", "proportional" or "proportional-flt-min"; throws naming
+// tree-policy.
+[[nodiscard]] TreePolicyKind parse_tree_policy(std::string_view s);
+[[nodiscard]] std::string_view tree_policy_name(TreePolicyKind p) noexcept;
+
+// Calls f.template operator()<T>() with the tree policy type T that `kind`
+// names (Uct, Proportional, ProportionalFltMin) and returns its result.
+template <class F>
+decltype(auto) with_tree_policy(TreePolicyKind kind, F&& f) {
+  switch (kind) {
+    case TreePolicyKind::proportional:
+      return f.template operator()<Proportional>();
+    case TreePolicyKind::proportional_flt_min:
+      return f.template operator()<ProportionalFltMin>();
+    default:
+      return f.template operator()<Uct>();
+  }
+}
+
+// Calls f.template operator()<S>() with the segment integrator S of the
+// keys segment-map and wind-grid (HeldWind<IntegratedFlow or MappedFlow,
+// PlanLookup or GridLookup>, plan/mcts/segments.hpp) for the dynamics D;
+// a segment map for a model that is not AirRelativeDynamics is refused
+// naming segment-map.
+template <class D, class F>
+decltype(auto) with_segment_policy(bool segment_map, double wind_grid, F&& f) {
+  const auto with_flow = [&]<class Flow>() -> decltype(auto) {
+    if (wind_grid > 0.0) return f.template operator()<HeldWind<Flow, GridLookup>>();
+    return f.template operator()<HeldWind<Flow, PlanLookup>>();
+  };
+  if constexpr (AirRelativeDynamics<D>) {
+    if (segment_map) return with_flow.template operator()<MappedFlow>();
+  } else {
+    detail::require(!segment_map, "segment-map", "true",
+                    "false for a dynamics model without a segment map (not AirRelativeDynamics)");
+  }
+  return with_flow.template operator()<IntegratedFlow>();
+}
+
 
 // Parses "exact" or "euler-maruyama" (key field-update); throws naming it.
 [[nodiscard]] FieldUpdate parse_field_update(std::string_view s);
@@ -89,8 +127,10 @@ struct StudyConfig {
   SailplaneParams sailplane{};
   // From the preset (no keys of their own).
   GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
-  MctsParams planner{};   // keys depth, playouts, choice, tree-policy, reuse-subtree,
-                          // segment-map, batch, wind-grid
+  MctsParams planner{};   // keys depth, playouts, choice, reuse-subtree, batch,
+                          // wind-grid (wind_grid.spacing)
+  bool segment_map = false;  // key segment-map (MappedFlow segments)
+  TreePolicyKind tree_policy = TreePolicyKind::uct;  // key tree-policy
   FlightParams flight{};  // key record-interval (record_interval); sampling 0.5 s
   InitialCondition initial = InitialCondition::paper;
 

@@ -13,7 +13,9 @@
 //   full-scalar      as full, with the paper's scalar decay K(0, s).
 //
 // A new kind is a struct with `name`, `column`, `description`,
-// `uses_memory` and a static `template <Dynamics D> void build(TaskGliders<D>&)`,
+// `uses_memory` and a static `template <Dynamics D> void build(TaskGliders<D>&)`
+// that adds the task's gliders (TaskGliders::add with any Pilot, or
+// add_mcts / add_shared_mcts with a predictor, planned with the study's keys),
 // registered with register_glider_kind<K>() before the study runs (the
 // registry is not synchronised: register from one thread, at start-up).
 
@@ -135,6 +137,25 @@ class TaskGliders {
                                                   next(), config_.initial);
     flight_.add(TaskPilot<D>(std::move(pilot)), start);
   }
+  // Adds glider next(), flown by MCTS with a predictor of its own (it
+  // observes the glider's samples), with the study's planner keys (MctsParams,
+  // the tree policy and the segment integrator) and seed.
+  template <Predictor P>
+  void add_mcts(P predictor) {
+    with_planner<P>([&]<class Planner>() {
+      add(PlannerPilot<Planner>(std::move(predictor), dynamics_, config_.planner, planner_seed_,
+                                next()));
+    });
+  }
+  // The same reading a predictor shared by the task's gliders (held by
+  // hold(), so that it outlives the flight).
+  template <Predictor P>
+  void add_shared_mcts(const P& predictor) {
+    with_planner<P>([&]<class Planner>() {
+      add(PlannerPilot<Planner, SharedPredictor>(predictor, dynamics_, config_.planner,
+                                                 planner_seed_, next()));
+    });
+  }
   // Runs before the pilots decide, once per decision, with the field at that
   // instant (e.g. a shared full-information predictor's update).
   void on_decision(std::function<void(const FourierWind&)> hook) {
@@ -151,6 +172,16 @@ class TaskGliders {
   }
 
  private:
+  // f.template operator()<Mcts<P, D, Tree, Seg>>() with the study's tree
+  // policy and segment integrator.
+  template <class P, class F>
+  void with_planner(F&& f) const {
+    with_tree_policy(config_.tree_policy, [&]<class Tree>() {
+      with_segment_policy<D>(config_.segment_map, config_.planner.wind_grid.spacing,
+                             [&]<class Seg>() { f.template operator()<Mcts<P, D, Tree, Seg>>(); });
+    });
+  }
+
   const StudyConfig& config_;
   const Task& task_;
   const WindParams& wind_params_;
