@@ -13,6 +13,12 @@
 #     README.md and docs/*.md points to an existing file, and an anchor points
 #     to a heading of the target Markdown file (GitHub's slug: lower case,
 #     punctuation removed, spaces to hyphens). Links to URLs are not checked.
+# (c) Every citation of a section, `docs/<file>.md#<anchor>` or
+#     `<file>.md#<anchor>`, in the text files under include/, apps/, python/,
+#     examples/, bench/ and tests/ (code comments, help strings, tests)
+#     names an existing file and one of its headings, by the slug rule of
+#     (b). A path with a '/' is relative to the repository root; a bare file
+#     name is docs/<file>.md, or <file>.md at the root (README.md).
 #
 # Fails (FATAL_ERROR) listing every offending file and line.
 
@@ -29,25 +35,7 @@ set(_text_extensions .hpp .h .cpp .cc .md .txt .cmake .in .py .toml .json .csv .
 
 set(_failures "")
 
-# The lines of a file as a CMake list. ';', '[' and ']' are swapped for
-# control characters first (CMake lists split at ';' and do not split inside
-# square brackets); _restore() turns one line back.
-string(ASCII 1 _semicolon)
-string(ASCII 2 _open)
-string(ASCII 3 _close)
-function(_read_lines file out)
-  file(READ "${file}" _text)
-  string(REPLACE ";" "${_semicolon}" _text "${_text}")
-  string(REPLACE "[" "${_open}" _text "${_text}")
-  string(REPLACE "]" "${_close}" _text "${_text}")
-  string(REPLACE "\n" ";" _text "${_text}")
-  set(${out} "${_text}" PARENT_SCOPE)
-endfunction()
-macro(_restore var)
-  string(REPLACE "${_semicolon}" ";" ${var} "${${var}}")
-  string(REPLACE "${_open}" "[" ${var} "${${var}}")
-  string(REPLACE "${_close}" "]" ${var} "${${var}}")
-endmacro()
+include("${CMAKE_CURRENT_LIST_DIR}/markdown.cmake")  # _read_lines, _markdown_anchors, ...
 
 # ---- (a) citations of documents outside the repository ----------------------
 set(_files "${SOURCE_DIR}/README.md" "${SOURCE_DIR}/CMakeLists.txt")
@@ -89,42 +77,6 @@ if(_checked LESS 50)
 endif()
 
 # ---- (b) relative Markdown links --------------------------------------------
-
-# Slugs of the headings of a Markdown file (outside fenced code blocks).
-# Code fences of a Markdown file: in_fence (a variable, FALSE at the start)
-# follows the ``` lines; skip is TRUE for a fence line or a line inside one.
-macro(_skip_fenced line_var in_fence skip)
-  set(${skip} ${${in_fence}})
-  if(${line_var} MATCHES "^[ ]*```")
-    if(${in_fence})
-      set(${in_fence} FALSE)
-    else()
-      set(${in_fence} TRUE)
-    endif()
-    set(${skip} TRUE)
-  endif()
-endmacro()
-
-function(_markdown_anchors file out)
-  _read_lines("${file}" _text_lines)
-  set(_anchors "")
-  set(_in_fence FALSE)
-  foreach(_line IN LISTS _text_lines)
-    _restore(_line)
-    _skip_fenced(_line _in_fence _skip)
-    if(_skip)
-      continue()
-    endif()
-    if(_line MATCHES "^#+[ ]+(.*)$")
-      string(STRIP "${CMAKE_MATCH_1}" _title)
-      string(TOLOWER "${_title}" _slug)
-      string(REGEX REPLACE "[^a-z0-9 _-]" "" _slug "${_slug}")
-      string(REPLACE " " "-" _slug "${_slug}")
-      list(APPEND _anchors "${_slug}")
-    endif()
-  endforeach()
-  set(${out} "${_anchors}" PARENT_SCOPE)
-endfunction()
 
 file(GLOB _markdown "${SOURCE_DIR}/docs/*.md")
 list(APPEND _markdown "${SOURCE_DIR}/README.md")
@@ -179,7 +131,65 @@ foreach(_md IN LISTS _markdown)
   endforeach()
 endforeach()
 
+# ---- (c) sections cited in code ----------------------------------------------
+set(_code_files "")
+foreach(_dir IN ITEMS include apps python examples bench tests)
+  file(GLOB_RECURSE _found LIST_DIRECTORIES false "${SOURCE_DIR}/${_dir}/*")
+  list(APPEND _code_files ${_found})
+endforeach()
+set(_citation_pattern "([A-Za-z0-9_./-]*)[.]md#([A-Za-z0-9_-]+)(.*)$")
+set(_citations 0)
+foreach(_file IN LISTS _code_files)
+  get_filename_component(_ext "${_file}" LAST_EXT)
+  string(TOLOWER "${_ext}" _ext)
+  if(NOT _ext IN_LIST _text_extensions)
+    continue()
+  endif()
+  file(READ "${_file}" _content)
+  if(NOT _content MATCHES "[.]md#")
+    continue()
+  endif()
+  file(RELATIVE_PATH _rel "${SOURCE_DIR}" "${_file}")
+  _read_lines("${_file}" _file_lines)
+  set(_number 0)
+  foreach(_line IN LISTS _file_lines)
+    math(EXPR _number "${_number} + 1")
+    _restore(_line)
+    set(_rest "${_line}")
+    while(_rest MATCHES "${_citation_pattern}")
+      set(_cited "${CMAKE_MATCH_1}.md")
+      set(_anchor "${CMAKE_MATCH_2}")
+      set(_rest "${CMAKE_MATCH_3}")
+      math(EXPR _citations "${_citations} + 1")
+      if(_cited MATCHES "/")
+        set(_candidates "${SOURCE_DIR}/${_cited}")
+      else()
+        set(_candidates "${SOURCE_DIR}/docs/${_cited}" "${SOURCE_DIR}/${_cited}")
+      endif()
+      set(_resolved "")
+      foreach(_candidate IN LISTS _candidates)
+        if(EXISTS "${_candidate}" AND _resolved STREQUAL "")
+          set(_resolved "${_candidate}")
+        endif()
+      endforeach()
+      if(_resolved STREQUAL "")
+        string(APPEND _failures "  ${_rel}:${_number}: cites a missing file: ${_cited}#${_anchor}\n")
+        continue()
+      endif()
+      # The anchors of each cited file, read once.
+      string(MAKE_C_IDENTIFIER "${_resolved}" _key)
+      if(NOT DEFINED _anchors_of_${_key})
+        _markdown_anchors("${_resolved}" _anchors_of_${_key})
+      endif()
+      if(NOT _anchor IN_LIST _anchors_of_${_key})
+        string(APPEND _failures "  ${_rel}:${_number}: cites a missing heading: ${_cited}#${_anchor}\n")
+      endif()
+    endwhile()
+  endforeach()
+endforeach()
+
 if(NOT _failures STREQUAL "")
   message(FATAL_ERROR "check_docs.cmake: the repository is not self-contained:\n${_failures}")
 endif()
-message(STATUS "check_docs.cmake: ${_checked} files free of outside citations, ${_links} relative Markdown links resolve")
+message(STATUS "check_docs.cmake: ${_checked} files free of outside citations, ${_links} relative "
+  "Markdown links and ${_citations} sections cited in code resolve")

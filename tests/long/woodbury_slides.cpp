@@ -1,6 +1,6 @@
 // Long tests (ctest label "long", excluded from the presets' test runs and
 // from CI; run them with `ctest --test-dir build/release -L long`).
-// docs/gaussian_process.md#tests.
+// docs/gaussian_process.md#measured-accuracy-teststest_gpcpp.
 
 #include <doctest/doctest.h>
 

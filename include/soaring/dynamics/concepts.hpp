@@ -1,6 +1,7 @@
 #pragma once
-// The Dynamics concept (docs/concepts.md#dynamics): a point-mass aircraft
-// model that Flight, the planners and the pilots integrate and steer.
+// The Dynamics concept (docs/concepts.md#dynamics-soaringdynamicsconceptshpp):
+// a point-mass aircraft model that Flight, the planners and the pilots
+// integrate and steer.
 //
 // A model's State carries the ground kinematics as public Vec3 members
 // `position` r and `velocity` u (non-dimensional, l_c and v_c) and whatever
@@ -56,10 +57,10 @@
 
 namespace soaring {
 
-// Initial states of a flight (docs/flight.md#initial-states). paper: bank 0,
-// horizontal ground velocity at the model's cruise speed with the given
-// heading. reference (the authors' code): the steady straight glide in still
-// air, the bank drawn uniformly over its levels.
+// Initial states of a flight (docs/flight.md#initial-states-initial_state).
+// paper: bank 0, horizontal ground velocity at the model's cruise speed with
+// the given heading. reference (the authors' code): the steady straight
+// glide in still air, the bank drawn uniformly over its levels.
 enum class InitialCondition { paper, reference };
 
 // A set of at most max_moves move codes.

@@ -159,10 +159,10 @@ class Glider {
     require_bank(s.bank, params_, "GliderState.bank");
   }
 
-  // Initial state at x (docs/flight.md#initial-states): paper: horizontal
-  // ground velocity 1 (10 m/s) along `heading`, bank 0; reference: the steady
-  // straight glide in still air (airspeed 9.99 m/s, sink 0.6645 m/s), the
-  // bank level drawn uniformly by r01 in [0, 1).
+  // Initial state at x (docs/flight.md#initial-states-initial_state): paper:
+  // horizontal ground velocity 1 (10 m/s) along `heading`, bank 0;
+  // reference: the steady straight glide in still air (airspeed 9.99 m/s,
+  // sink 0.6645 m/s), the bank level drawn uniformly by r01 in [0, 1).
   [[nodiscard]] GliderState start(const Vec3& x, double heading, InitialCondition kind,
                                   double r01) const {
     GliderState s;

@@ -1,5 +1,5 @@
 #pragma once
-// The segment flow map (docs/planning.md#segment-map): a planned segment of
+// The segment flow map (docs/planning.md#segment-flow-map): a planned segment of
 // one decision interval with the wind held, tabulated once per dynamics.
 //
 // With the wind w held over a segment, the air-relative velocity v = u - w

@@ -1,5 +1,6 @@
 #pragma once
-// The planning interface of predictors (docs/concepts.md#planning-views).
+// The planning interface of predictors, PlanningPredictor
+// (docs/concepts.md#predictor-soaringpredictconceptshpp).
 //
 // A planner asks for the wind at a handful of fixed times per decision (the
 // midpoint times of its planned segments) at very many points. It builds a

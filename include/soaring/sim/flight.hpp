@@ -101,12 +101,12 @@ struct FlightRow {
   double lift;                 // the lift coefficient c_L held
 };
 
-// Initial states (docs/flight.md#initial-states): position uniform in the
-// box, heading uniform, the rest by the dynamics (Dynamics::start with the
-// InitialCondition). For the Glider, paper: horizontal ground velocity
-// 10 m/s, bank 0; reference (the authors' code): bank uniform over the
-// levels, velocity the steady straight glide in still air (airspeed
-// 9.99 m/s, sink 0.6645 m/s). Drawn from (seed, glider) alone.
+// Initial states (docs/flight.md#initial-states-initial_state): position
+// uniform in the box, heading uniform, the rest by the dynamics
+// (Dynamics::start with the InitialCondition). For the Glider, paper:
+// horizontal ground velocity 10 m/s, bank 0; reference (the authors' code):
+// bank uniform over the levels, velocity the steady straight glide in still
+// air (airspeed 9.99 m/s, sink 0.6645 m/s). Drawn from (seed, glider) alone.
 template <Dynamics D>
 typename D::State initial_state(const D& dynamics, double box_length, std::uint64_t seed,
                                 std::uint64_t index,

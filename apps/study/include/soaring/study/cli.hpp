@@ -184,7 +184,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   auto* o_map = app.add_option("--segment-map", segment_map,
                                "true: planned segments from the tabulated segment flow map "
                                "instead of an RK4 step (default false; "
-                               "docs/planning.md#segment-map)");
+                               "docs/planning.md#segment-flow-map)");
   auto* o_batch = app.add_option("--batch", batch,
                                  "MCTS playouts in flight, 1..64 (default 1: sequential UCT; "
                                  "docs/planning.md#batched-playouts)");
