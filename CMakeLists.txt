@@ -153,6 +153,7 @@ endif()
 #   <prefix>/include/soaring/...
 #   <prefix>/share/cmake/soaring/{soaringConfig,soaringConfigVersion,
 #                                 soaringTargets,FindFFTW3,FindRandom123}.cmake
+#   <prefix>/share/doc/soaring/LICENSE
 # ---------------------------------------------------------------------------
 if(SOARING_INSTALL)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -176,9 +177,7 @@ if(SOARING_INSTALL)
     "${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindFFTW3.cmake"
     "${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindRandom123.cmake"
     DESTINATION ${SOARING_INSTALL_CMAKEDIR})
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/LICENSE")
-    install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
-  endif()
+  install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})   # share/doc/soaring
 endif()
 
 if(PROJECT_IS_TOP_LEVEL)

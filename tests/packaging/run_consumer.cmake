@@ -9,7 +9,8 @@
 #                   alone, which is what is installed), install
 #                   it into WORK_DIR/prefix, then configure, build and run the
 #                   consumer with CMAKE_PREFIX_PATH=WORK_DIR/prefix. Also checks
-#                   that the exported target carries no warning/-march flags.
+#                   that the exported target carries no warning/-march flags
+#                   and that the LICENSE is installed (share/doc/soaring).
 # add_subdirectory: configure, build and run the consumer with soaring added
 #                   via add_subdirectory() of the source tree.
 # Any failing step (nonzero exit) fails the test.
@@ -85,6 +86,9 @@ if(MODE STREQUAL "find_package")
     endforeach()
   endforeach()
   message(STATUS "[${MODE}] exported target is free of dev flags: ${_targets_files}")
+  if(NOT EXISTS "${_prefix}/share/doc/soaring/LICENSE")
+    message(FATAL_ERROR "[${MODE}] the licence is not installed: no ${_prefix}/share/doc/soaring/LICENSE")
+  endif()
 
   list(PREPEND _prefix_path "${_prefix}")
   run("configure consumer" "${CMAKE_COMMAND}" ${_gen_args}
