@@ -5,8 +5,8 @@
 #       the sweep ARGS once (out A) and again with --stop-after 2 (exit 3),
 #       refused without --resume (exit 2), then --resume (out B): the same
 #       summary.csv, gliders.csv, tables.md and per-task files byte for byte,
-#       and each task id exactly once in B's runs.log; a second --resume runs
-#       nothing.
+#       and each task id exactly once in B's runs.log (every line with its
+#       machine); a second --resume runs nothing.
 #   -DMODE=mpi     also STUDY_MPI, MPIEXEC, NP_FLAG, MPI_PREFLAGS
 #       the same sweep on 1 process and on 2 MPI ranks: identical files; and
 #       a --stop-after 1 / --resume cycle under MPI.
@@ -17,9 +17,11 @@
 #   -DMODE=clone   STUDY, ARGS, WORK_DIR [, EXPECT_CONFIG=key=value]
 #       the sweep ARGS (with --series false, as a committed sweep)
 #       stopped after 3 tasks; its config.toml and finished task files copied
-#       to a new directory, as a fresh clone has them, and resumed there with
-#       --config <dir>/config.toml --resume: the uninterrupted run's summary,
-#       tables and task files byte for byte, each task run once.
+#       to a new directory, as a fresh clone has them, with its runs.log in
+#       the format of the committed sweeps (no machine column), and resumed
+#       there with --config <dir>/config.toml --resume: the uninterrupted
+#       run's summary, tables and task files byte for byte, each task run
+#       once, each resumed run's line naming its machine.
 #   -DMODE=dry     the sweep ARGS with --dry-run: exit 0, the task list and
 #       the projections printed, nothing written to the output directory.
 #   -DMODE=status  the sweep ARGS stopped after 3 tasks: --status prints
@@ -78,17 +80,34 @@ function(expect_rc prefix want)
   endif()
 endfunction()
 
-# The ids in <dir>/tasks/runs.log (header skipped), in order.
+# The ids in <dir>/tasks/runs.log (header skipped), in order. A log has the
+# header task,rank,wall_s,machine and lines of four fields, the machine not
+# empty; one started before the machine column existed keeps the header
+# task,rank,wall_s, its lines of three fields, and has four-field lines
+# below them.
 function(run_log_ids dir outvar)
   set(_ids "")
   if(EXISTS "${dir}/tasks/runs.log")
     file(STRINGS "${dir}/tasks/runs.log" _lines)
     list(POP_FRONT _lines _header)
-    if(NOT _header STREQUAL "task,rank,wall_s")
+    if(_header STREQUAL "task,rank,wall_s,machine")
+      set(_fields 4)
+    elseif(_header STREQUAL "task,rank,wall_s")
+      set(_fields 3)
+    else()
       message(FATAL_ERROR "${dir}/tasks/runs.log: unexpected header '${_header}'")
     endif()
     foreach(_l IN LISTS _lines)
       string(REPLACE "," ";" _cells "${_l}")
+      list(LENGTH _cells _n)
+      if(_n EQUAL 3 AND _fields EQUAL 3)
+        # a line of the earlier format
+      elseif(_n EQUAL 4 AND _l MATCHES ",[^,]+$")
+        set(_fields 4)  # from here on, every line names its machine
+      else()
+        message(FATAL_ERROR "${dir}/tasks/runs.log: a line of ${_n} fields under the header "
+          "'${_header}' (expected task,rank,wall_s,machine): '${_l}'")
+      endif()
       list(GET _cells 0 _id)
       list(APPEND _ids "${_id}")
     endforeach()
@@ -249,7 +268,7 @@ elseif(MODE STREQUAL "mpi")
   expect_rc(two 0)
   expect_each_once("${B}" ${_total})
   expect_same_files("${A}" "${B}")
-  file(STRINGS "${B}/tasks/runs.log" _log REGEX ",1,")
+  file(STRINGS "${B}/tasks/runs.log" _log REGEX "^[^,]*,1,")
   list(LENGTH _log _on1)
   message(STATUS "mpi: ${_total} tasks, ${_on1} of them on rank 1; "
     "1 process ${one_s} s, 2 ranks ${two_s} s")
@@ -423,16 +442,33 @@ elseif(MODE STREQUAL "clone")
   endif()
   file(MAKE_DIRECTORY "${C}/tasks")
   file(COPY "${B}/config.toml" DESTINATION "${C}")
-  file(COPY "${B}/tasks/runs.log" DESTINATION "${C}/tasks")
   foreach(_t IN LISTS _done)
     file(COPY "${B}/tasks/${_t}" DESTINATION "${C}/tasks")
   endforeach()
+  # runs.log as the committed sweeps have it, from before the machine
+  # column: header task,rank,wall_s and three fields a line. The resumed
+  # runs append lines with their machine below (run_log_ids checks).
+  file(STRINGS "${B}/tasks/runs.log" _log_lines)
+  list(POP_FRONT _log_lines)
+  set(_old_log "task,rank,wall_s\n")
+  foreach(_l IN LISTS _log_lines)
+    string(REGEX REPLACE ",[^,]*$" "" _l "${_l}")
+    string(APPEND _old_log "${_l}\n")
+  endforeach()
+  file(WRITE "${C}/tasks/runs.log" "${_old_log}")
   # The documented procedure: the recorded configuration, --resume (--out C
   # overrides the recorded out, a comment in config.toml).
   run(clone "${STUDY}" --config "${C}/config.toml" --out "${C}" --resume)
   expect_rc(clone 0)
   expect_same_files("${A}" "${C}")
   expect_each_once("${C}" ${_total})
+  file(STRINGS "${C}/tasks/runs.log" _with_machine REGEX "^[^,]*,[^,]*,[^,]*,[^,]+$")
+  list(LENGTH _with_machine _n_machine)
+  math(EXPR _n_resumed "${_total} - 3")
+  if(NOT _n_machine EQUAL _n_resumed)
+    message(FATAL_ERROR "${C}/tasks/runs.log: ${_n_machine} lines name a machine, expected "
+      "the ${_n_resumed} resumed runs")
+  endif()
 elseif(MODE STREQUAL "status")
   set(B "${WORK_DIR}/stopped")
   run(stopped "${STUDY}" ${ARGS} --out "${B}" --stop-after 3)

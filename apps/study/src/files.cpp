@@ -92,9 +92,33 @@ bool task_finished(const StudyConfig& c, const Task& t) {
          read_task(c, t).has_value();
 }
 
+std::string machine_name(const std::filesystem::path& cpuinfo) {
+  std::ifstream f(cpuinfo);
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos || detail::study::trim(line.substr(0, colon)) != "model name")
+      continue;
+    std::string name;
+    for (const char ch : line.substr(colon + 1)) {
+      const auto u = static_cast<unsigned char>(ch);
+      const bool space = ch == ' ' || ch == ',' || ch == '"' || u < 0x20 || u == 0x7f;
+      if (!space)
+        name += ch;
+      else if (!name.empty() && name.back() != ' ')
+        name += ' ';
+    }
+    name = detail::study::trim(name);
+    if (!name.empty())
+      return name;
+  }
+  return "unknown";
+}
+
 void append_run_log(const StudyConfig& c, const Task& t, int rank, double seconds) {
-  const std::string line =
-      t.id() + "," + std::to_string(rank) + "," + detail::study::series_number(seconds) + "\n";
+  static const std::string machine = machine_name();
+  const std::string line = t.id() + "," + std::to_string(rank) + "," +
+                           detail::study::series_number(seconds) + "," + machine + "\n";
   std::FILE* f = std::fopen((task_dir(c) / "runs.log").string().c_str(), "a");
   if (!f)
     throw std::runtime_error("soaring: cannot append to " + (task_dir(c) / "runs.log").string());
@@ -108,12 +132,17 @@ std::vector<RunRecord> read_run_log(const StudyConfig& c) {
   std::ifstream f(task_dir(c) / "runs.log");
   std::string line;
   while (std::getline(f, line)) {
-    const auto a = line.find(','), b = line.rfind(',');
-    if (a == std::string::npos || b == a)
+    // task,rank,wall_s[,machine]: three fields in lines written before the
+    // machine column existed.
+    const auto cells = detail::study::split(line, ',');
+    if (cells.size() != 3 && cells.size() != 4)
       continue;
     RunRecord r;
-    r.task = line.substr(0, a);
-    const std::string rank = line.substr(a + 1, b - a - 1), wall = line.substr(b + 1);
+    r.task = cells[0];
+    const std::string& rank = cells[1];
+    const std::string& wall = cells[2];
+    if (cells.size() == 4)
+      r.machine = detail::study::trim(cells[3]);
     char* end = nullptr;
     r.rank = static_cast<int>(std::strtol(rank.c_str(), &end, 10));
     if (rank.empty() || *end != '\0')

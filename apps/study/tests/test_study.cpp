@@ -670,6 +670,63 @@ TEST_CASE(
   }
 }
 
+TEST_CASE(
+    "study runs.log: each run names its machine; a log from before the machine column reads "
+    "and resumes") {
+  TempDir dir;
+  // The CPU model as one CSV field, from a cpuinfo file.
+  const auto cpuinfo = [&](const std::string& text) {
+    const fs::path p = dir.path / "cpuinfo";
+    std::ofstream(p, std::ios::trunc) << text;
+    return machine_name(p);
+  };
+  CHECK(cpuinfo("processor\t: 0\nmodel name\t: AMD EPYC\nflags\t\t: fpu\n"
+                "model name\t: second\n") == "AMD EPYC");
+  CHECK(cpuinfo("model name\t:  Intel(R) Xeon(R) CPU   E5-2680,\t\"v4\" @ 2.40GHz \n") ==
+        "Intel(R) Xeon(R) CPU E5-2680 v4 @ 2.40GHz");
+  CHECK(cpuinfo("processor\t: 0\nvendor_id\t: ARM\n") == "unknown");
+  CHECK(cpuinfo("model name\t: , \"\n") == "unknown");
+  CHECK(machine_name(dir.path / "no_such_file") == "unknown");
+  const std::string here = machine_name();
+  CHECK_FALSE(here.empty());
+  CHECK(here.find(',') == std::string::npos);
+
+  // Two tasks (fields), which only their log lines are written for here.
+  StudyConfig c = tiny(dir.path / "out");
+  c.kinds = {"random"};
+  c.tau_c = {16.0};
+  c.validate();
+  const auto all = tasks(c);
+  REQUIRE(all.size() == 2);
+  const fs::path log = task_dir(c) / "runs.log";
+  // A new log: the four-column header, and a run's line ends in its machine.
+  (void)prepare_output(c, false);
+  append_run_log(c, all[0], 1, 12.5);
+  CHECK(lines_of(read_file(log)) ==
+        std::vector<std::string>{std::string(runs_header), all[0].id() + ",1,12.5," + here});
+  // A log of the earlier format keeps its header; runs appended to it have
+  // four fields, and both kinds of line read.
+  {
+    std::ofstream f(log, std::ios::trunc);
+    f << "task,rank,wall_s\n" << all[0].id() << ",0,261.45\n";
+  }
+  (void)prepare_output(c, true);
+  append_run_log(c, all[1], 0, 3.0);
+  const auto lines = lines_of(read_file(log));
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0] == "task,rank,wall_s");
+  CHECK(lines[2] == all[1].id() + ",0,3," + here);
+  const auto runs = read_run_log(c);
+  REQUIRE(runs.size() == 2);
+  CHECK(runs[0].task == all[0].id());
+  CHECK(runs[0].rank == 0);
+  CHECK(runs[0].wall_s == 261.45);
+  CHECK(runs[0].machine.empty());
+  CHECK(runs[1].task == all[1].id());
+  CHECK(runs[1].wall_s == 3.0);
+  CHECK(runs[1].machine == here);
+}
+
 TEST_CASE("study run_task: results do not depend on the thread count") {
   StudyConfig c = tiny();
   c.gliders = 3;

@@ -116,7 +116,7 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
       "  <out>/tasks/<id>.csv         per glider: climb, energy gain, components [m/s]\n"
       "  <out>/tasks/<id>.series.csv  glider, t_s, x_m, y_m, z_m, energy_m, bank_deg, drag_m,\n"
       "                               updraft_m, gust_m every record-interval\n"
-      "  <out>/tasks/runs.log         task, rank, wall_s of every task run\n"
+      "  <out>/tasks/runs.log         task, rank, wall_s, machine (CPU model) of every task run\n"
       "Task ids: tau64_partial_tm10_f0, frozen_random_f3, ... A task is finished when its\n"
       "<id>.csv exists; --resume reruns only unfinished tasks.\n" +
       kinds_text());

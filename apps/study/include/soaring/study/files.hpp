@@ -4,7 +4,8 @@
 //   tasks/<id>.csv         one row per glider of the task, written last: a
 //                          task is finished iff it exists (and parses with G
 //                          rows);
-//   tasks/runs.log         one line per task run (id, rank, wall time);
+//   tasks/runs.log         one line per task run (id, rank, wall time, CPU
+//                          model);
 //   config.toml            the effective configuration (readable by --config).
 // Every file is written to a ".partial" file and renamed (AtomicFile), so an
 // interrupted run leaves finished tasks and nothing half-written.
@@ -26,7 +27,10 @@ inline constexpr std::string_view glider_header =
     "glider,climb_mps,energy_gain_mps,drag_mps,updraft_mps,gust_mps";
 inline constexpr std::string_view series_header =
     "glider,t_s,x_m,y_m,z_m,energy_m,bank_deg,drag_m,updraft_m,gust_m";
-inline constexpr std::string_view runs_header = "task,rank,wall_s";
+// The header of a new runs.log. A log started before the machine column
+// existed keeps its header "task,rank,wall_s" and three-field lines; runs
+// appended to it have four fields, and readers take both.
+inline constexpr std::string_view runs_header = "task,rank,wall_s,machine";
 
 [[nodiscard]] std::filesystem::path task_dir(const StudyConfig& c);
 [[nodiscard]] std::filesystem::path task_file(const StudyConfig& c, const Task& t);
@@ -49,16 +53,26 @@ void write_task(const StudyConfig& c, const TaskResult& r);
 // (when series are written).
 [[nodiscard]] bool task_finished(const StudyConfig& c, const Task& t);
 
-// One line "task,rank,wall_s" per task actually run (one write of a short
-// line to a file opened for appending: lines of concurrent ranks do not mix).
+// The machine a run log line names: the first "model name" of `cpuinfo`
+// (Linux's /proc/cpuinfo), made one CSV field (commas, quotes and control
+// characters turned into spaces, runs of spaces into one, trimmed), or
+// "unknown" if there is none.
+[[nodiscard]] std::string machine_name(const std::filesystem::path& cpuinfo = "/proc/cpuinfo");
+
+// One line "task,rank,wall_s,machine" per task actually run, machine_name()
+// of this process (one write of a short line to a file opened for
+// appending: lines of concurrent ranks do not mix).
 void append_run_log(const StudyConfig& c, const Task& t, int rank, double seconds);
 
-// The lines of <out>/tasks/runs.log: task id, rank, wall time [s]; the
-// header and lines that do not parse are skipped; none if there is no log.
+// The lines of <out>/tasks/runs.log: task id, rank, wall time [s] and the
+// machine ("" on a three-field line, written before the column existed);
+// the header and lines that do not parse are skipped; none if there is no
+// log.
 struct RunRecord {
   std::string task;
   int rank = 0;
   double wall_s = 0.0;
+  std::string machine;
 };
 [[nodiscard]] std::vector<RunRecord> read_run_log(const StudyConfig& c);
 
