@@ -93,3 +93,52 @@ add_test(NAME docs.self_contained
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake")
 set_tests_properties(docs.self_contained PROPERTIES LABELS docs)
+
+# ---------------------------------------------------------------------------
+# The C++ code blocks of README.md and docs/*.md compile
+# (tests/doc_snippets.cmake; the convention is in docs/contributing.md).
+# The generator writes the translation units at build time, from the
+# Markdown files as they are; the test docs.cpp_snippets builds the target
+# soaring_doc_snippets (not part of `all`), so a block that no longer
+# compiles fails that test with the compiler's message naming the Markdown
+# file and line. Compiled without optimisation (nothing runs) and without
+# the unused-variable warnings (a block shows values it does not use).
+# ---------------------------------------------------------------------------
+set(SOARING_DOC_PROGRAMS 4 CACHE STRING
+  "Translation units for the whole-program code blocks of the docs (tests/doc_snippets.cmake)")
+mark_as_advanced(SOARING_DOC_PROGRAMS)
+file(GLOB _soaring_doc_markdown CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
+list(APPEND _soaring_doc_markdown "${PROJECT_SOURCE_DIR}/README.md")
+set(_soaring_doc_dir "${CMAKE_CURRENT_BINARY_DIR}/doc_snippets")
+set(_soaring_doc_sources "${_soaring_doc_dir}/fragments.cpp")
+foreach(_k RANGE 1 ${SOARING_DOC_PROGRAMS})
+  list(APPEND _soaring_doc_sources "${_soaring_doc_dir}/program_${_k}.cpp")
+endforeach()
+# The study's headers (docs/reproducing.md adds a glider kind) are compiled
+# against without building its library; cli.hpp needs CLI11.
+include("${PROJECT_SOURCE_DIR}/apps/study/sources.cmake")
+find_package(CLI11 CONFIG QUIET)
+if(CLI11_FOUND)
+  set(_soaring_doc_study ON)
+else()
+  set(_soaring_doc_study OFF)
+endif()
+add_custom_command(
+  OUTPUT ${_soaring_doc_sources}
+  COMMAND "${CMAKE_COMMAND}" -E make_directory "${_soaring_doc_dir}"
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DOUTPUT_DIR=${_soaring_doc_dir}"
+    "-DPROGRAMS=${SOARING_DOC_PROGRAMS}" "-DSTUDY=${_soaring_doc_study}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/doc_snippets.cmake"
+  DEPENDS ${_soaring_doc_markdown} "${CMAKE_CURRENT_SOURCE_DIR}/doc_snippets.cmake"
+    "${CMAKE_CURRENT_SOURCE_DIR}/markdown.cmake"
+  COMMENT "soaring: the C++ code blocks of README.md and docs/*.md"
+  VERBATIM)
+add_library(soaring_doc_snippets OBJECT EXCLUDE_FROM_ALL ${_soaring_doc_sources})
+target_include_directories(soaring_doc_snippets PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+target_link_libraries(soaring_doc_snippets PRIVATE soaring::soaring soaring_dev_flags
+  $<$<BOOL:${CLI11_FOUND}>:CLI11::CLI11>)
+target_compile_options(soaring_doc_snippets PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-O0 -g0 -Wno-unused-variable -Wno-unused-but-set-variable>)
+add_test(NAME docs.cpp_snippets
+  COMMAND "${CMAKE_COMMAND}" --build "${PROJECT_BINARY_DIR}" --target soaring_doc_snippets)
+set_tests_properties(docs.cpp_snippets PROPERTIES LABELS docs TIMEOUT 600)

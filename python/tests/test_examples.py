@@ -1,5 +1,6 @@
-"""Smoke tests of the Python examples: the learning example in its --quick
-mode (a few seconds) and the field-slice example of docs/python.md."""
+"""Smoke test of the Python examples: the learning example in its --quick
+mode (a few seconds). The code blocks of the docs, the field-slice example
+of docs/python.md among them, run in test_doc_snippets.py."""
 
 import os
 import re
@@ -34,13 +35,3 @@ def test_tabular_q_quick(tmp_path):
         assert re.search(rf"^{re.escape(name)}\s+-?\d+\.\d+", out.stdout, re.M), out.stdout
     assert png.stat().st_size > 1000 and js.stat().st_size > 100
 
-
-def test_field_slice_example_of_the_docs(tmp_path):
-    src = need_source()
-    pytest.importorskip("matplotlib")
-    text = open(os.path.join(src, "docs", "python.md")).read()
-    block = text.split("## A field slice in five lines", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
-    assert len(block.strip().splitlines()) == 5
-    code = "import matplotlib\nmatplotlib.use('Agg')\n" + block
-    subprocess.run([sys.executable, "-c", code], cwd=tmp_path, check=True, timeout=120, env=ENV)
-    assert (tmp_path / "slice.png").stat().st_size > 1000
