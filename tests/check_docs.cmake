@@ -13,6 +13,12 @@
 #     README.md and docs/*.md points to an existing file, and an anchor points
 #     to a heading of the target Markdown file (GitHub's slug: lower case,
 #     punctuation removed, spaces to hyphens). Links to URLs are not checked.
+# (c) Every citation of a section, `docs/<file>.md#<anchor>` or
+#     `<file>.md#<anchor>`, in the text files under include/, apps/, python/,
+#     examples/, bench/ and tests/ (code comments, help strings, tests)
+#     names an existing file and one of its headings, by the slug rule of
+#     (b). A path with a '/' is relative to the repository root; a bare file
+#     name is docs/<file>.md, or <file>.md at the root (README.md).
 #
 # Fails (FATAL_ERROR) listing every offending file and line.
 
@@ -29,41 +35,30 @@ set(_text_extensions .hpp .h .cpp .cc .md .txt .cmake .in .py .toml .json .csv .
 
 set(_failures "")
 
-# The lines of a file as a CMake list. ';', '[' and ']' are swapped for
-# control characters first (CMake lists split at ';' and do not split inside
-# square brackets); _restore() turns one line back.
-string(ASCII 1 _semicolon)
-string(ASCII 2 _open)
-string(ASCII 3 _close)
-function(_read_lines file out)
-  file(READ "${file}" _text)
-  string(REPLACE ";" "${_semicolon}" _text "${_text}")
-  string(REPLACE "[" "${_open}" _text "${_text}")
-  string(REPLACE "]" "${_close}" _text "${_text}")
-  string(REPLACE "\n" ";" _text "${_text}")
-  set(${out} "${_text}" PARENT_SCOPE)
+include("${CMAKE_CURRENT_LIST_DIR}/markdown.cmake")  # _read_lines, _markdown_anchors, ...
+
+# The text files (by their extension) under the directories ARGN of
+# SOURCE_DIR.
+function(_text_files out)
+  set(_all "")
+  foreach(_dir IN LISTS ARGN)
+    file(GLOB_RECURSE _found LIST_DIRECTORIES false "${SOURCE_DIR}/${_dir}/*")
+    foreach(_file IN LISTS _found)
+      get_filename_component(_ext "${_file}" LAST_EXT)
+      string(TOLOWER "${_ext}" _ext)
+      if(_ext IN_LIST _text_extensions)
+        list(APPEND _all "${_file}")
+      endif()
+    endforeach()
+  endforeach()
+  set(${out} "${_all}" PARENT_SCOPE)
 endfunction()
-macro(_restore var)
-  string(REPLACE "${_semicolon}" ";" ${var} "${${var}}")
-  string(REPLACE "${_open}" "[" ${var} "${${var}}")
-  string(REPLACE "${_close}" "]" ${var} "${${var}}")
-endmacro()
 
 # ---- (a) citations of documents outside the repository ----------------------
-set(_files "${SOURCE_DIR}/README.md" "${SOURCE_DIR}/CMakeLists.txt")
-foreach(_dir IN ITEMS include docs examples tests bench cmake)
-  file(GLOB_RECURSE _found LIST_DIRECTORIES false "${SOURCE_DIR}/${_dir}/*")
-  list(APPEND _files ${_found})
-endforeach()
-
-set(_checked 0)
+_text_files(_files include docs examples tests bench cmake)
+list(APPEND _files "${SOURCE_DIR}/README.md" "${SOURCE_DIR}/CMakeLists.txt")
+list(LENGTH _files _checked)
 foreach(_file IN LISTS _files)
-  get_filename_component(_ext "${_file}" LAST_EXT)
-  string(TOLOWER "${_ext}" _ext)
-  if(NOT _ext IN_LIST _text_extensions)
-    continue()
-  endif()
-  math(EXPR _checked "${_checked} + 1")
   file(READ "${_file}" _content)
   # Pad so that a word at the very start or end of the file is seen too.
   set(_content "\n${_content}\n")
@@ -89,42 +84,6 @@ if(_checked LESS 50)
 endif()
 
 # ---- (b) relative Markdown links --------------------------------------------
-
-# Slugs of the headings of a Markdown file (outside fenced code blocks).
-# Code fences of a Markdown file: in_fence (a variable, FALSE at the start)
-# follows the ``` lines; skip is TRUE for a fence line or a line inside one.
-macro(_skip_fenced line_var in_fence skip)
-  set(${skip} ${${in_fence}})
-  if(${line_var} MATCHES "^[ ]*```")
-    if(${in_fence})
-      set(${in_fence} FALSE)
-    else()
-      set(${in_fence} TRUE)
-    endif()
-    set(${skip} TRUE)
-  endif()
-endmacro()
-
-function(_markdown_anchors file out)
-  _read_lines("${file}" _text_lines)
-  set(_anchors "")
-  set(_in_fence FALSE)
-  foreach(_line IN LISTS _text_lines)
-    _restore(_line)
-    _skip_fenced(_line _in_fence _skip)
-    if(_skip)
-      continue()
-    endif()
-    if(_line MATCHES "^#+[ ]+(.*)$")
-      string(STRIP "${CMAKE_MATCH_1}" _title)
-      string(TOLOWER "${_title}" _slug)
-      string(REGEX REPLACE "[^a-z0-9 _-]" "" _slug "${_slug}")
-      string(REPLACE " " "-" _slug "${_slug}")
-      list(APPEND _anchors "${_slug}")
-    endif()
-  endforeach()
-  set(${out} "${_anchors}" PARENT_SCOPE)
-endfunction()
 
 file(GLOB _markdown "${SOURCE_DIR}/docs/*.md")
 list(APPEND _markdown "${SOURCE_DIR}/README.md")
@@ -179,7 +138,61 @@ foreach(_md IN LISTS _markdown)
   endforeach()
 endforeach()
 
+# ---- (c) sections cited in code ----------------------------------------------
+_text_files(_code_files include apps python examples bench tests)
+set(_citations 0)
+foreach(_file IN LISTS _code_files)
+  file(READ "${_file}" _content)
+  string(REGEX MATCHALL "[A-Za-z0-9_./-]*[.]md#[A-Za-z0-9_-]+" _found "${_content}")
+  if(NOT _found)
+    continue()
+  endif()
+  file(RELATIVE_PATH _rel "${SOURCE_DIR}" "${_file}")
+  list(LENGTH _found _n)
+  math(EXPR _citations "${_citations} + ${_n}")
+  list(REMOVE_DUPLICATES _found)
+  foreach(_citation IN LISTS _found)
+    string(REGEX MATCH "^(.*)#(.*)$" _parts "${_citation}")
+    set(_cited "${CMAKE_MATCH_1}")
+    set(_anchor "${CMAKE_MATCH_2}")
+    if(_cited MATCHES "/")
+      set(_candidates "${SOURCE_DIR}/${_cited}")
+    else()
+      set(_candidates "${SOURCE_DIR}/docs/${_cited}" "${SOURCE_DIR}/${_cited}")
+    endif()
+    set(_resolved "")
+    foreach(_candidate IN LISTS _candidates)
+      if(EXISTS "${_candidate}" AND _resolved STREQUAL "")
+        set(_resolved "${_candidate}")
+      endif()
+    endforeach()
+    set(_problem "")
+    if(_resolved STREQUAL "")
+      set(_problem "a missing file")
+    else()
+      # The anchors of each cited file, read once.
+      string(MAKE_C_IDENTIFIER "${_resolved}" _key)
+      if(NOT DEFINED _anchors_of_${_key})
+        _markdown_anchors("${_resolved}" _anchors_of_${_key})
+      endif()
+      if(NOT _anchor IN_LIST _anchors_of_${_key})
+        set(_problem "a missing heading")
+      endif()
+    endif()
+    if(NOT _problem STREQUAL "")
+      # Reported at its first line in the file.
+      string(FIND "${_content}" "${_citation}" _at)
+      string(SUBSTRING "${_content}" 0 ${_at} _before)
+      string(REGEX MATCHALL "\n" _newlines "${_before}")
+      list(LENGTH _newlines _number)
+      math(EXPR _number "${_number} + 1")
+      string(APPEND _failures "  ${_rel}:${_number}: cites ${_problem}: ${_citation}\n")
+    endif()
+  endforeach()
+endforeach()
+
 if(NOT _failures STREQUAL "")
   message(FATAL_ERROR "check_docs.cmake: the repository is not self-contained:\n${_failures}")
 endif()
-message(STATUS "check_docs.cmake: ${_checked} files free of outside citations, ${_links} relative Markdown links resolve")
+message(STATUS "check_docs.cmake: ${_checked} files free of outside citations, ${_links} relative "
+  "Markdown links and ${_citations} sections cited in code resolve")
