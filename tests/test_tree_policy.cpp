@@ -45,8 +45,8 @@ std::vector<double> weights(Rule policy, const std::vector<Child>& ch) {
 // The child a proportional rule draws with the uniform u.
 int draw_child(Rule policy, const Child* ch, int count, double u) {
   const auto draw = [u] { return u; };
-  return policy == Rule::proportional ? Proportional{}.select(ch, count, draw)
-                                      : ProportionalFltMin{}.select(ch, count, draw);
+  return policy == Rule::proportional ? Proportional{}.select(ch, count, 0, draw)
+                                      : ProportionalFltMin{}.select(ch, count, 0, draw);
 }
 
 // Empirical frequencies of n draws of draw_child with uniforms from a
@@ -328,7 +328,7 @@ TEST_CASE("Uct: the child with the largest V + 2 C sqrt(2 ln N / N_c), the first
       }
     }
     const auto no_draw = [] { return 0.5; };
-    CHECK(uct.select(ch.data(), 4, no_draw) == best);
+    CHECK(uct.select(ch.data(), 4, total, no_draw) == best);
   }
   // With C = 0.1 the best mean wins; with C = 2 the little-visited child 1
   // (its twin 3 loses the tie) does: the two cases tell the bonus apart.
@@ -336,8 +336,8 @@ TEST_CASE("Uct: the child with the largest V + 2 C sqrt(2 ln N / N_c), the first
   low.exploration = 0.1;
   high.exploration = 2.0;
   const auto no_draw = [] { return 0.5; };
-  CHECK(Uct(low).select(ch.data(), 4, no_draw) == 0);
-  CHECK(Uct(high).select(ch.data(), 4, no_draw) == 1);
+  CHECK(Uct(low).select(ch.data(), 4, 120, no_draw) == 0);
+  CHECK(Uct(high).select(ch.data(), 4, 120, no_draw) == 1);
 }
 
 namespace {
@@ -345,7 +345,7 @@ namespace {
 struct LastChild {
   explicit LastChild(const MctsParams&) {}
   template <class Child, class Draw>
-  int select(const Child*, int count, Draw&&) const {
+  int select(const Child*, int count, int /*parent_visits*/, Draw&&) const {
     return count - 1;
   }
 };
@@ -365,4 +365,127 @@ TEST_CASE("TreePolicy: the policy types model the concept, other types do not") 
   CHECK(d.visits[0] == 1);
   CHECK(d.visits[1] == 1);
   CHECK(d.visits[2] == 48);
+}
+
+namespace {
+// Frequencies of n draws of `policy` over ch with parent visits `parent`,
+// the uniforms from a counter-based stream of their own.
+template <class T>
+std::vector<double> roulette_frequencies(const T& policy, const std::vector<Child>& ch,
+                                         int parent, int n) {
+  const CounterRng rng(2029, RngDomain::user);
+  std::vector<double> f(ch.size(), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double u = rng.uniform(static_cast<std::uint64_t>(i));
+    const int c = policy.select(ch.data(), static_cast<int>(ch.size()), parent, [u] { return u; });
+    REQUIRE(c >= 0);
+    REQUIRE(c < static_cast<int>(ch.size()));
+    f[static_cast<std::size_t>(c)] += 1.0 / n;
+  }
+  return f;
+}
+}  // namespace
+
+TEST_CASE("ReferenceRoulette: the uniform phase, the weights and the draw frequencies") {
+  // Each case's expected probabilities written out by hand from the rule;
+  // 2 x 10^5 draws, every frequency within 5 binomial SDs (the band passes a
+  // correct rule with probability ~1 - 1e-6 per child; each case's
+  // probabilities differ from the neighbouring rules' by more than 2 bands,
+  // checked below, so a wrong rule fails).
+  constexpr int n = 200000;
+  const double flt_min = static_cast<double>(std::numeric_limits<float>::min());
+  struct Case {
+    std::string what;
+    std::vector<Child> children;
+    int parent;
+    std::vector<double> weights;      // U = 0.5
+    std::vector<double> weights_old;  // U = 1 (the older revision)
+  };
+  const double e15 = 1.0 / std::sqrt(15.0), e6 = 1.0 / std::sqrt(6.0);
+  const std::vector<Case> cases = {
+      // No child visited, or one: uniform, whatever the values.
+      {"none visited", {{0.0, 0}, {0.0, 0}, {0.0, 0}}, 1, {1, 1, 1}, {1, 1, 1}},
+      {"one visited", {{0.0, 0}, {0.9, 7}, {0.0, 0}}, 8, {1, 1, 1}, {1, 1, 1}},
+      // Mixed signs with an unvisited child: V_min = -0.1, V_max = 0.3, the
+      // range max(FLT_MIN, 0.3) - (-0.1) = 0.4; the unvisited child weighs
+      // U + 1/sqrt(15).
+      {"mixed, one unvisited",
+       {{0.3, 10}, {-0.1, 4}, {0.0, 0}},
+       15,
+       {1.0 + e15, 0.0 + e15, 0.5 + e15},
+       {1.0 + e15, 0.0 + e15, 1.0 + e15}},
+      // All negative: the range is FLT_MIN - V_min, so the value terms are
+      // (V - V_min) / (-V_min) to within FLT_MIN.
+      {"all negative",
+       {{-0.5, 3}, {-0.8, 2}},
+       6,
+       {0.3 / (flt_min + 0.8) + e6, 0.0 + e6},
+       {0.3 / (flt_min + 0.8) + e6, 0.0 + e6}},
+      // Equal positive means: 0 / 0 in the rule, taken as a value term of 0.
+      {"equal positive", {{0.2, 3}, {0.2, 2}}, 6, {e6, e6}, {e6, e6}},
+  };
+  const ReferenceRoulette<> now;
+  const ReferenceRoulette<1.0> old;
+  for (const Case& k : cases) {
+    CAPTURE(k.what);
+    for (const bool older : {false, true}) {
+      CAPTURE(older);
+      const std::vector<double>& w = older ? k.weights_old : k.weights;
+      double sum = 0.0;
+      for (double x : w) sum += x;
+      const std::vector<double> f = older ? roulette_frequencies(old, k.children, k.parent, n)
+                                          : roulette_frequencies(now, k.children, k.parent, n);
+      for (std::size_t c = 0; c < f.size(); ++c) {
+        const double p = w[c] / sum;
+        const double band = 5.0 * std::sqrt(p * (1.0 - p) / n);
+        CHECK(std::abs(f[c] - p) <= band);
+      }
+    }
+  }
+  // The cases tell the rules apart: the unvisited weight moves child 2 of the
+  // mixed case from 0.226 to 0.338 (bands ~0.005), and the range rule's
+  // V_max - V_min would give the all-negative case 0.3 / 0.3 instead of
+  // 0.3 / 0.8 (probabilities 0.71 against 0.53).
+  const Case& mixed = cases[2];
+  const double s0 = mixed.weights[0] + mixed.weights[1] + mixed.weights[2];
+  const double s1 = mixed.weights_old[0] + mixed.weights_old[1] + mixed.weights_old[2];
+  CHECK(std::abs(mixed.weights[2] / s0 - mixed.weights_old[2] / s1) > 0.1);
+}
+
+TEST_CASE("ReferenceRoulette in the planner: two new nodes per playout, no unvisited-first") {
+  // Each playout adds the first unvisited node it reaches and one uniformly
+  // drawn child of it, so after p playouts 1 + 2 p nodes have been visited
+  // (no path of 300 playouts reaches depth 20 through visited nodes). The
+  // first playout picks the root child uniformly (no child visited yet), so
+  // over seeds every root child is first at times; under Uct it is always
+  // move -1, the first in move order.
+  const NoInformation none;
+  MctsParams p;
+  p.playouts = 300;
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    Mcts<NoInformation, Glider, ReferenceRoulette<>> m(Glider{}, p, seed, 0);
+    const Decision d = m.decide(level_flight(), none, 0.0, 0);
+    int visited = 0;
+    for (const auto& node : m.nodes()) visited += node.visits > 0;
+    CHECK(visited == 1 + 2 * p.playouts);
+    CHECK(d.visits[0] + d.visits[1] + d.visits[2] == p.playouts);
+    // Reproducible: the same seed, the same tree.
+    Mcts<NoInformation, Glider, ReferenceRoulette<>> again(Glider{}, p, seed, 0);
+    const Decision e = again.decide(level_flight(), none, 0.0, 0);
+    CHECK(e.visits == d.visits);
+    CHECK(e.values == d.values);
+  }
+  std::array<int, 3> first{};
+  MctsParams one;
+  one.playouts = 1;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    Mcts<NoInformation, Glider, ReferenceRoulette<>> m(Glider{}, one, seed, 0);
+    const Decision d = m.decide(level_flight(), none, 0.0, 0);
+    for (int c = 0; c < 3; ++c) first[static_cast<std::size_t>(c)] += d.visits[c];
+    Mcts<NoInformation> u(Glider{}, one, seed, 0);
+    CHECK(u.decide(level_flight(), none, 0.0, 0).visits[0] == 1);
+  }
+  // 60 uniform draws over 3 children: each is drawn 20 +- 3.7 times; P(a
+  // child never drawn) = 3 (2/3)^60 ~ 1e-10.
+  for (const int c : first) CHECK(c > 0);
 }

@@ -73,8 +73,10 @@ TreePolicyKind parse_tree_policy(std::string_view s) {
     return TreePolicyKind::proportional;
   if (t == "proportional-flt-min")
     return TreePolicyKind::proportional_flt_min;
+  if (t == "reference")
+    return TreePolicyKind::reference;
   detail::throw_invalid("tree-policy", t.empty() ? std::string("\"\"") : t,
-                        "uct, proportional or proportional-flt-min");
+                        "uct, proportional, proportional-flt-min or reference");
 }
 
 std::string_view tree_policy_name(TreePolicyKind p) noexcept {
@@ -83,6 +85,8 @@ std::string_view tree_policy_name(TreePolicyKind p) noexcept {
       return "proportional";
     case TreePolicyKind::proportional_flt_min:
       return "proportional-flt-min";
+    case TreePolicyKind::reference:
+      return "reference";
     default:
       return "uct";
   }
@@ -250,9 +254,10 @@ void StudyConfig::validate() const {
   require(planner.batch >= 1 && planner.batch <= MctsParams::max_batch, "batch", planner.batch,
           "an integer in [1, 64]");
   require(tree_policy == TreePolicyKind::uct || tree_policy == TreePolicyKind::proportional ||
-              tree_policy == TreePolicyKind::proportional_flt_min,
+              tree_policy == TreePolicyKind::proportional_flt_min ||
+              tree_policy == TreePolicyKind::reference,
           "tree-policy", static_cast<int>(tree_policy),
-          "uct, proportional or proportional-flt-min");
+          "uct, proportional, proportional-flt-min or reference");
   require(std::isfinite(planner.wind_grid.spacing) && planner.wind_grid.spacing >= 0.0,
           "wind-grid", planner.wind_grid.spacing, "a finite number of metres >= 0 (0: off)");
   require(threads >= 0, "threads", threads, "an integer >= 0 (0: OpenMP's default)");

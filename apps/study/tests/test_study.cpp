@@ -840,10 +840,12 @@ TEST_CASE(
   CHECK(parse_tree_policy("uct") == TreePolicyKind::uct);
   CHECK(parse_tree_policy(" proportional ") == TreePolicyKind::proportional);
   CHECK(parse_tree_policy("proportional-flt-min") == TreePolicyKind::proportional_flt_min);
+  CHECK(parse_tree_policy("reference") == TreePolicyKind::reference);
   StudyConfig c = tiny();
   CHECK(c.tree_policy == TreePolicyKind::uct);
   CHECK(to_toml(c).find("tree-policy") == std::string::npos);
-  for (const TreePolicyKind p : {TreePolicyKind::proportional, TreePolicyKind::proportional_flt_min}) {
+  for (const TreePolicyKind p : {TreePolicyKind::proportional, TreePolicyKind::proportional_flt_min,
+                                 TreePolicyKind::reference}) {
     c.tree_policy = p;
     CHECK(rejected_key(c) == "");
     const std::string toml = to_toml(c);
@@ -867,28 +869,37 @@ TEST_CASE(
     CHECK(e.parameter() == "tree-policy");
     const std::string what = e.what();
     CHECK(what.find("greedy") != std::string::npos);
-    CHECK(what.find("uct, proportional or proportional-flt-min") != std::string::npos);
+    CHECK(what.find("uct, proportional, proportional-flt-min or reference") != std::string::npos);
   }
   c.tree_policy = static_cast<TreePolicyKind>(5);
   CHECK(rejected_key(c) == "tree-policy");
   // A tiny task flown with each policy: the planning gliders (partial and
   // full information) make other decisions, so their results differ from
   // uct's and from each other; the random gliders do not plan.
+  // (20 s: in tiny()'s 6 s the nearly uniform searches of the FLT_MIN rule
+  // and of the roulette, both sinking, can pick the same few moves.)
   c = tiny();
   c.kinds = {"partial", "full"};
+  c.duration = 20.0;
+  c.t1 = 20.0;
   c.validate();
   const Task task = tasks(c).front();
   std::vector<std::vector<GliderResult>> results;
-  for (const TreePolicyKind p :
-       {TreePolicyKind::uct, TreePolicyKind::proportional, TreePolicyKind::proportional_flt_min}) {
+  const std::vector<TreePolicyKind> all = {TreePolicyKind::uct, TreePolicyKind::proportional,
+                                           TreePolicyKind::proportional_flt_min,
+                                           TreePolicyKind::reference};
+  for (const TreePolicyKind p : all) {
     c.tree_policy = p;
     results.push_back(run_task(c, task).gliders);
   }
-  CHECK(results[1] != results[0]);
-  CHECK(results[2] != results[0]);
-  CHECK(results[2] != results[1]);
+  for (std::size_t i = 0; i < results.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      CAPTURE(i);
+      CAPTURE(j);
+      CHECK(results[i] != results[j]);
+    }
   // And each is reproducible.
-  CHECK(run_task(c, task).gliders == results[2]);
+  CHECK(run_task(c, task).gliders == results.back());
 }
 
 TEST_CASE("study field-update: exact by default, recorded only when not; it moves a field, not a frozen one") {

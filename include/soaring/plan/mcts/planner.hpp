@@ -253,17 +253,30 @@ class Mcts {
     }
   }
 
-  // The child of node `index` (all children visited at least once) the
-  // tree policy picks; a proportional draw is keyed by (glider, decision,
-  // playout, the node's depth), one draw per level of a descent.
+  // The uniform draw of playout p at node `index`, keyed by (glider,
+  // decision, playout, the node's depth): one draw per level of a descent.
+  [[nodiscard]] double draw(int index, std::uint64_t decision, std::uint64_t p) const noexcept {
+    const auto depth = meta_[static_cast<std::size_t>(index)].depth;
+    return detail::u01_closed_open(draw_rng_.bits(glider_, decision, p, depth)[0]);
+  }
+
+  // The child of node `index` the tree policy picks.
   [[nodiscard]] int select(int index, std::uint64_t decision, std::uint64_t p) const noexcept {
     const auto i = static_cast<std::size_t>(index);
     const Hot* ch = hot_.data() + hot_[i].first_child;
     const int count = meta_[i].child_count;
-    const auto draw = [&] {
-      return detail::u01_closed_open(draw_rng_.bits(glider_, decision, p, meta_[i].depth)[0]);
-    };
-    return hot_[i].first_child + tree_.select(ch, count, draw);
+    const auto u = [&] { return draw(index, decision, p); };
+    return hot_[i].first_child + tree_.select(ch, count, hot_[i].visits, u);
+  }
+
+  // Visits `next`, a child of the path's last node: refreshes its cached
+  // state when new (or from a reused subtree) and appends it to the path.
+  void step_to(int parent, int next, bool created, bool virtual_visits) {
+    if (created || (params_.reuse_subtree && nodes_[next].stamp != stamp_)) refresh(next);
+    if (created && virtual_visits)  // a neutral value until its first score
+      hot_[static_cast<std::size_t>(next)].value = hot_[static_cast<std::size_t>(parent)].value;
+    path_.push_back(next);
+    if (virtual_visits) ++hot_[static_cast<std::size_t>(next)].visits;
   }
 
   // Selection and expansion from the root: appends the path's nodes to
@@ -275,28 +288,39 @@ class Mcts {
     path_.push_back(0);
     if (virtual_visits) ++hot_[0].visits;
     const int d = params_.depth;
-    const bool reuse = params_.reuse_subtree;
-    while (meta_[static_cast<std::size_t>(index)].depth < d) {
+    const auto depth = [&](int i) { return meta_[static_cast<std::size_t>(i)].depth; };
+    while (depth(index) < d) {
       if (hot_[static_cast<std::size_t>(index)].first_child < 0) expand(index);
       const int first = hot_[static_cast<std::size_t>(index)].first_child;
       const int count = meta_[static_cast<std::size_t>(index)].child_count;
       int next = -1;
-      for (int c = 0; c < count; ++c)
-        if (hot_[static_cast<std::size_t>(first + c)].visits == 0) {
-          next = first + c;
-          break;
-        }
-      const bool created = next >= 0;
-      if (!created) next = select(index, decision, p);
+      if constexpr (tries_unvisited_first<Tree>) {
+        for (int c = 0; c < count; ++c)
+          if (hot_[static_cast<std::size_t>(first + c)].visits == 0) {
+            next = first + c;
+            break;
+          }
+        if (next < 0) next = select(index, decision, p);
+      } else {
+        next = select(index, decision, p);
+      }
       // A node's cached state is from this decision unless it came with a
       // reused subtree.
-      if (created || (reuse && nodes_[next].stamp != stamp_)) refresh(next);
-      if (created && virtual_visits)  // a neutral value until its first score
-        hot_[static_cast<std::size_t>(next)].value = hot_[static_cast<std::size_t>(index)].value;
+      const bool created = hot_[static_cast<std::size_t>(next)].visits == 0;
+      step_to(index, next, created, virtual_visits);
       index = next;
-      path_.push_back(index);
-      if (virtual_visits) ++hot_[static_cast<std::size_t>(index)].visits;
-      if (created) break;
+      if (!created) continue;
+      if constexpr (expands_random_child<Tree>) {
+        if (depth(index) < d) {
+          if (hot_[static_cast<std::size_t>(index)].first_child < 0) expand(index);
+          const int n = meta_[static_cast<std::size_t>(index)].child_count;
+          const int c = std::min(n - 1, static_cast<int>(draw(index, decision, p) * n));
+          const int child = hot_[static_cast<std::size_t>(index)].first_child + c;
+          step_to(index, child, true, virtual_visits);
+          index = child;
+        }
+      }
+      break;
     }
     return index;
   }

@@ -1,20 +1,26 @@
 #pragma once
 // The tree policies of the Mcts planner (docs/planning.md#tree-policies):
-// how a playout picks among a node's children once every child has been
-// visited (unvisited children are tried first, in move order). A tree
-// policy is a type, the third template argument of Mcts<P, D, Tree>:
+// how a playout picks among a node's children. A tree policy is a type, the
+// third template argument of Mcts<P, D, Tree>:
 //
-//   | expression                  | type | meaning                                       |
-//   | --------------------------- | ---- | --------------------------------------------- |
-//   | T t(params)                 |      | from the planner's MctsParams                 |
-//   | t.select(ch, count, draw)   | int  | the index in [0, count) of the child to visit |
+//   | expression                     | type | meaning                                       |
+//   | ------------------------------ | ---- | --------------------------------------------- |
+//   | T t(params)                    |      | from the planner's MctsParams                 |
+//   | t.select(ch, count, n, draw)   | int  | the index in [0, count) of the child to visit |
 //
 // for children ch[0, count) with members `value` (the running mean score)
-// and `visits` (>= 1; a batch's virtual visits included, MctsParams::batch),
-// and `draw()` a uniform in [0, 1) that a randomised rule may call once (the
+// and `visits` (a batch's virtual visits included, MctsParams::batch), n the
+// parent's visits, and `draw()` a uniform in [0, 1) that a randomised rule
+// may call once (the
 // planner keys it by (seed, glider, decision, playout, tree level) in a
 // stream of its own, RngDomain::tree_policy, so a tree is the same on any
-// thread count). select must not allocate. Policies:
+// thread count). select must not allocate. Two optional traits change the
+// descent: `T::tries_unvisited_first` (default true: the planner visits a
+// node's unvisited children first, in move order, and calls select only
+// when every child has been visited, visits >= 1) and
+// `T::expands_random_child` (default false: a playout adds one node, the
+// first unvisited one it reaches; true: also one uniformly drawn child of
+// it). Policies:
 //
 //   Uct: the child with the largest
 //       U_c = V_c + 2 C sqrt(2 ln N) / sqrt(N_c),   N = sum_b N_b,
@@ -35,7 +41,16 @@
 //     negative (a sinking glider) the draw is by 1 / sqrt(N_c) alone, which
 //     evens out the visits: the search spreads nearly uniformly over the
 //     children whatever their values.
-// Both proportional rules ignore MctsParams::exploration.
+//   ReferenceRoulette<U = 0.5>: the authors' code's rule. Unvisited
+//     children are not tried first: while at most one child has been
+//     visited, a child is drawn uniformly; otherwise by roulette with
+//       w_c = (V_c - V_min) / (max(FLT_MIN, V_max) - V_min) + 1 / sqrt(n)
+//     for a visited child (V_min, V_max over the visited children; the
+//     value term 0 when V_max = V_min > 0, where the expression is 0 / 0)
+//     and w_c = U + 1 / sqrt(n) for an unvisited one (U = 1 in an older
+//     revision: ReferenceRoulette<1.0>). A playout that reaches a new node
+//     also adds one uniformly drawn child of it.
+// The proportional rules and the roulette ignore MctsParams::exploration.
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +105,8 @@ class Uct {
   explicit Uct(const MctsParams& p) : exploration_(p.exploration), tables_(p.playouts) {}
 
   template <class Child, class Draw>
-  [[nodiscard]] int select(const Child* ch, int count, Draw&& /*draw*/) const noexcept {
+  [[nodiscard]] int select(const Child* ch, int count, int /*parent_visits*/,
+                           Draw&& /*draw*/) const noexcept {
     int total = 0;
     for (int c = 0; c < count; ++c)
       total += ch[c].visits;
@@ -134,7 +150,8 @@ namespace detail {
 template <class Rule>
 struct ProportionalDraw {
   template <class Child, class Draw>
-  [[nodiscard]] int select(const Child* ch, int count, Draw&& draw) const noexcept {
+  [[nodiscard]] int select(const Child* ch, int count, int /*parent_visits*/,
+                           Draw&& draw) const noexcept {
     double w[Moves::max_moves];
     Rule::weights(ch, count, w);
     return weighted_draw(w, count, draw());
@@ -173,6 +190,44 @@ struct ProportionalFltMin : detail::ProportionalDraw<ProportionalFltMin> {
   }
 };
 
+template <double Unvisited = 0.5>
+struct ReferenceRoulette {
+  static constexpr bool tries_unvisited_first = false;
+  static constexpr bool expands_random_child = true;
+  static constexpr double unvisited_weight = Unvisited;
+
+  ReferenceRoulette() = default;
+  explicit ReferenceRoulette(const MctsParams&) {}
+
+  // The weights of the roulette (at least two children visited).
+  template <class Child>
+  static void weights(const Child* ch, int count, int parent_visits, double* w) noexcept {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (int c = 0; c < count; ++c)
+      if (ch[c].visits > 0) {
+        lo = std::min(lo, ch[c].value);
+        hi = std::max(hi, ch[c].value);
+      }
+    const double range = std::max(static_cast<double>(std::numeric_limits<float>::min()), hi) - lo;
+    const double explore = 1.0 / std::sqrt(static_cast<double>(std::max(parent_visits, 1)));
+    for (int c = 0; c < count; ++c)
+      w[c] = (ch[c].visits > 0 ? (range > 0.0 ? (ch[c].value - lo) / range : 0.0) : Unvisited) +
+             explore;
+  }
+
+  template <class Child, class Draw>
+  [[nodiscard]] int select(const Child* ch, int count, int parent_visits,
+                           Draw&& draw) const noexcept {
+    int visited = 0;
+    for (int c = 0; c < count; ++c) visited += ch[c].visits > 0;
+    if (visited <= 1) return std::min(count - 1, static_cast<int>(draw() * count));
+    double w[Moves::max_moves];
+    weights(ch, count, parent_visits, w);
+    return weighted_draw(w, count, draw());
+  }
+};
+
 namespace detail {
 struct ZeroDraw {
   double operator()() const noexcept { return 0.0; }
@@ -181,11 +236,29 @@ struct ZeroDraw {
 
 // A tree policy (the table above).
 template <class T>
-concept TreePolicy = std::constructible_from<T, const MctsParams&> &&
-                     requires(const T t, const TreeChild* ch, int count, detail::ZeroDraw draw) {
-                       { t.select(ch, count, draw) } -> std::convertible_to<int>;
-                     };
+concept TreePolicy =
+    std::constructible_from<T, const MctsParams&> &&
+    requires(const T t, const TreeChild* ch, int count, int n, detail::ZeroDraw draw) {
+      { t.select(ch, count, n, draw) } -> std::convertible_to<int>;
+    };
 
-static_assert(TreePolicy<Uct> && TreePolicy<Proportional> && TreePolicy<ProportionalFltMin>);
+// The optional traits of a tree policy (defaults: true, false).
+template <class T>
+inline constexpr bool tries_unvisited_first = [] {
+  if constexpr (requires { T::tries_unvisited_first; })
+    return static_cast<bool>(T::tries_unvisited_first);
+  else
+    return true;
+}();
+template <class T>
+inline constexpr bool expands_random_child = [] {
+  if constexpr (requires { T::expands_random_child; })
+    return static_cast<bool>(T::expands_random_child);
+  else
+    return false;
+}();
+
+static_assert(TreePolicy<Uct> && TreePolicy<Proportional> && TreePolicy<ProportionalFltMin> &&
+              TreePolicy<ReferenceRoulette<>>);
 
 }  // namespace soaring

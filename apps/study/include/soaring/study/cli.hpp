@@ -200,8 +200,9 @@ inline int cli(int argc, char** argv, std::string* messages = nullptr) {
   auto* o_tree_policy = app.add_option(
       "--tree-policy", tree_policy,
       "the planner's selection among visited children: uct (default), proportional (a draw "
-      "weighted by range-normalised mean + 1/sqrt(visits)) or proportional-flt-min (the "
-      "reference code's normalisation; docs/planning.md#tree-policies)");
+      "weighted by range-normalised mean + 1/sqrt(visits)), proportional-flt-min (the "
+      "reference code's normalisation) or reference (the reference code's roulette, unvisited "
+      "children included; docs/planning.md#tree-policies)");
   auto* o_reuse = app.add_option("--reuse-subtree", reuse_subtree,
                                  "true: the chosen child's subtree seeds the next decision's "
                                  "tree (default false: a new tree per decision)");

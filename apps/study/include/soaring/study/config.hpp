@@ -33,14 +33,15 @@ enum class DynamicsKind { glider, sailplane };
 [[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
 // The planner's tree policy (key tree-policy): the value names one of the
 // tree policy types of plan/mcts/selection.hpp (with_tree_policy).
-enum class TreePolicyKind { uct, proportional, proportional_flt_min };
-// Parses "uct", "proportional" or "proportional-flt-min"; throws naming
-// tree-policy.
+enum class TreePolicyKind { uct, proportional, proportional_flt_min, reference };
+// Parses "uct", "proportional", "proportional-flt-min" or "reference"
+// (ReferenceRoulette, the authors' code's rule); throws naming tree-policy.
 [[nodiscard]] TreePolicyKind parse_tree_policy(std::string_view s);
 [[nodiscard]] std::string_view tree_policy_name(TreePolicyKind p) noexcept;
 
 // Calls f.template operator()<T>() with the tree policy type T that `kind`
-// names (Uct, Proportional, ProportionalFltMin) and returns its result.
+// names (Uct, Proportional, ProportionalFltMin, ReferenceRoulette<>) and
+// returns its result.
 template <class F>
 decltype(auto) with_tree_policy(TreePolicyKind kind, F&& f) {
   switch (kind) {
@@ -48,6 +49,8 @@ decltype(auto) with_tree_policy(TreePolicyKind kind, F&& f) {
       return f.template operator()<Proportional>();
     case TreePolicyKind::proportional_flt_min:
       return f.template operator()<ProportionalFltMin>();
+    case TreePolicyKind::reference:
+      return f.template operator()<ReferenceRoulette<>>();
     default:
       return f.template operator()<Uct>();
   }
