@@ -83,7 +83,7 @@ pybind11_add_module(soaring_python MODULE NO_EXTRAS
 # static library of the programs). -fno-semantic-interposition keeps GCC's
 # inlining, and so the floating-point results, those of the programs.
 include("${PROJECT_SOURCE_DIR}/apps/study/sources.cmake")
-target_sources(soaring_python PRIVATE ${SOARING_STUDY_SOURCES})
+target_sources(soaring_python PRIVATE ${SOARING_STUDY_SOURCES} ${SOARING_STUDY_CLI_SOURCES})
 target_include_directories(soaring_python PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
 target_link_libraries(soaring_python PRIVATE soaring::soaring CLI11::CLI11 soaring_dev_flags)
 target_compile_options(soaring_python PRIVATE

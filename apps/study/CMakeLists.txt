@@ -2,8 +2,11 @@
 # core. What it builds:
 #   soaring_study (soaring::study)  the study's compiled library: configuration,
 #                    glider kinds, tasks, task files and resume, summary and
-#                    tables (include/soaring/study/, src/);
+#                    tables (include/soaring/study/, src/ but src/cli.cpp);
 #   soaring_study_tests             its doctest suite (with SOARING_BUILD_TESTS);
+#   soaring_study_cli  the program, soaring::study::cli (src/cli.cpp: the keys,
+#                    the config file, --status, --dry-run, the run), for the
+#                    programs without MPI;
 #   study            the driver: one process, OpenMP over the gliders of a task;
 #   study_mpi        the same under MPI (tasks spread over the ranks with
 #                    dynamic load balancing), when MPI is found;
@@ -37,6 +40,10 @@ if(NOT SOARING_BUILD_EXAMPLES)
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
+# soaring::study::cli (src/cli.cpp) for one process, shared by the programs
+# without MPI; a program with MPI compiles it again with SOARING_HAVE_MPI.
+add_library(soaring_study_cli STATIC ${SOARING_STUDY_CLI_SOURCES})
+target_link_libraries(soaring_study_cli PUBLIC soaring::study PRIVATE CLI11::CLI11 soaring_dev_flags)
 function(soaring_add_study_program name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "MPI" "" "SOURCES")
   if(arg_MPI)
@@ -47,10 +54,13 @@ function(soaring_add_study_program name)
     endif()
   endif()
   add_executable(${name} ${arg_SOURCES})
-  target_link_libraries(${name} PRIVATE soaring::study CLI11::CLI11 soaring_dev_flags)
+  target_link_libraries(${name} PRIVATE soaring_dev_flags)
   if(arg_MPI)
-    target_link_libraries(${name} PRIVATE MPI::MPI_CXX)
+    target_sources(${name} PRIVATE ${SOARING_STUDY_CLI_SOURCES})
+    target_link_libraries(${name} PRIVATE soaring::study CLI11::CLI11 MPI::MPI_CXX)
     target_compile_definitions(${name} PRIVATE SOARING_HAVE_MPI=1)
+  else()
+    target_link_libraries(${name} PRIVATE soaring_study_cli)
   endif()
 endfunction()
 soaring_add_study_program(study SOURCES main.cpp)

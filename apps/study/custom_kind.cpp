@@ -10,6 +10,7 @@
 
 #include <soaring/soaring.hpp>
 #include <soaring/study/cli.hpp>
+#include <soaring/study/kinds.hpp>
 
 namespace {
 

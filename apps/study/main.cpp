@@ -1,5 +1,6 @@
 // study (and study_mpi): the study's sweep driver. Everything is in
-// soaring::study::cli (soaring/study/cli.hpp); `study --help` lists the keys.
+// soaring::study::cli (soaring/study/cli.hpp, src/cli.cpp); `study --help`
+// lists the keys.
 
 #include <soaring/study/cli.hpp>
 

@@ -4,4 +4,8 @@
 set(SOARING_STUDY_SOURCES
   src/config.cpp src/files.cpp src/kinds.cpp src/run.cpp src/summary.cpp src/tasks.cpp)
 list(TRANSFORM SOARING_STUDY_SOURCES PREPEND "${CMAKE_CURRENT_LIST_DIR}/")
+# The study program itself (soaring::study::cli, soaring/study/cli.hpp): it
+# needs CLI11, and MPI in study_mpi, so it is compiled into each program and
+# into the Python module rather than into soaring_study.
+set(SOARING_STUDY_CLI_SOURCES "${CMAKE_CURRENT_LIST_DIR}/src/cli.cpp")
 set(SOARING_STUDY_INCLUDE_DIR "${CMAKE_CURRENT_LIST_DIR}/include")

@@ -6,6 +6,7 @@
 #include "common.hpp"
 
 #include <soaring/study/cli.hpp>
+#include <soaring/study/tasks.hpp>
 
 namespace soaring::python {
 

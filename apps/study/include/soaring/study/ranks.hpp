@@ -1,5 +1,5 @@
 #pragma once
-// The processes of a study run (soaring/study/cli.hpp): MPI ranks when the
+// The processes of a study run (apps/study/src/cli.cpp): MPI ranks when the
 // including translation unit defines SOARING_HAVE_MPI (the study_mpi
 // target), else this process alone; and the counters by which the ranks
 // share out the tasks.
