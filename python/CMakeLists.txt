@@ -72,6 +72,7 @@ set(SOARING_PYTHON_PACKAGE_DIR "${CMAKE_CURRENT_BINARY_DIR}/soaring")
 # is compiled exactly as the C++ programs it is compared with.
 pybind11_add_module(soaring_python MODULE NO_EXTRAS
   src/module.cpp
+  src/helpers.cpp
   src/wind.cpp
   src/kernels.cpp
   src/dynamics.cpp

@@ -1,7 +1,8 @@
 // Glider and Sailplane (docs/dynamics.md), their parameters and states, the
 // planner's and the flight's parameters, initial states and the climb rate.
 
-#include "common.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <functional>
 
@@ -90,7 +91,7 @@ void state_vectors(C& cls) {
 
 // The Dynamics members shared by Glider and Sailplane.
 template <class D, class C>
-void bind_dynamics(C& cls) {
+void bind_dynamics_members(C& cls) {
   using S = typename D::State;
   cls.def(
          "step",
@@ -147,7 +148,7 @@ void bind_dynamics(C& cls) {
 
 }  // namespace
 
-void register_dynamics(py::module_& m) {
+void bind_dynamics(py::module_& m) {
   bind_enum<MctsChoice>(m, "MctsChoice",
                         {{"best_mean", MctsChoice::best_mean}, {"most_visited", MctsChoice::most_visited}});
   bind_enum<WindSampling>(m, "WindSampling",
@@ -243,7 +244,7 @@ void register_dynamics(py::module_& m) {
                             "The paper's glider (a Dynamics model): fixed c_L and c_D, bank "
                             "moves -1, 0, +1 steps. States and winds non-dimensional.");
   glider.def(py::init<const GliderParams&>(), py::arg("params") = GliderParams{});
-  bind_dynamics<Glider>(glider);
+  bind_dynamics_members<Glider>(glider);
   glider.def(
       "accelerations",
       [](const Glider& g, const py::handle& u, const py::handle& w, const py::handle& bank) {
@@ -271,7 +272,7 @@ void register_dynamics(py::module_& m) {
                                   "The sailplane (a Dynamics model): parabolic polar, bank and "
                                   "c_L moves coded b + 3 l (b, l in -1, 0, +1).");
   sailplane.def(py::init<const SailplaneParams&>(), py::arg("params") = SailplaneParams{});
-  bind_dynamics<Sailplane>(sailplane);
+  bind_dynamics_members<Sailplane>(sailplane);
   sailplane.def_property_readonly("wing_loading_factor", &Sailplane::wing_loading_factor)
       .def("drag_coefficient", &Sailplane::drag_coefficient, py::arg("cl"))
       .def_property_readonly("start_lift_level", &Sailplane::start_lift_level)

@@ -18,8 +18,8 @@
 // the environment keeps its own copy of the rows and sets the bank and c_L
 // of that row when the move is applied (as the Flight's record() writes them).
 
-#include "common.hpp"
-#include "flight_rows.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <deque>
 #include <exception>
@@ -399,7 +399,7 @@ struct PyEnvCore {
 
 }  // namespace
 
-void register_env(py::module_& m) {
+void bind_env(py::module_& m) {
   py::class_<PyEnvCore>(m, "EnvCore",
                         "The C++ core of soaring.env.SoaringEnv: gliders of one field flown "
                         "one decision interval per step, with the study's planners as "

@@ -2,8 +2,8 @@
 // (docs/flight.md): soaring::StudyFlightOf<Glider> or <Sailplane>, with the
 // random, full-information and partial-information pilots.
 
-#include "common.hpp"
-#include "flight_rows.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <map>
 #include <type_traits>
@@ -11,38 +11,6 @@
 #include <utility>
 
 namespace soaring::python {
-
-py::array_t<FlightRow> rows_array(std::span<const FlightRow> rows) {
-  py::array_t<FlightRow> out(static_cast<py::ssize_t>(rows.size()));
-  if (!rows.empty()) std::memcpy(out.mutable_data(), rows.data(), rows.size() * sizeof(FlightRow));
-  return out;
-}
-
-py::dict rows_dict(std::span<const FlightRow> rows) {
-  static const char* names[] = {"t",      "x",    "y",       "z",    "bank", "energy", "drag",
-                                "updraft", "gust", "wx",      "wy",   "wz",   "lift"};
-  constexpr std::size_t fields = sizeof(names) / sizeof(names[0]);
-  static_assert(sizeof(FlightRow) == fields * sizeof(double), "FlightRow: doubles only");
-  std::vector<py::array_t<double>> cols;
-  for (std::size_t f = 0; f < fields; ++f)
-    cols.emplace_back(static_cast<py::ssize_t>(rows.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    double v[fields];
-    std::memcpy(v, &rows[i], sizeof(FlightRow));
-    for (std::size_t f = 0; f < fields; ++f) cols[f].mutable_data()[i] = v[f];
-  }
-  py::dict d;
-  for (std::size_t f = 0; f < fields; ++f) d[names[f]] = cols[f];
-  return d;
-}
-
-py::dict budget_dict(const EnergyBudget& b) {
-  py::dict d;
-  d["drag"] = b.drag;
-  d["updraft"] = b.updraft;
-  d["gust"] = b.gust;
-  return d;
-}
 
 namespace {
 
@@ -176,7 +144,7 @@ struct PyFlight {
 
 }  // namespace
 
-void register_flight(py::module_& m) {
+void bind_flight(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(FlightRow, t, x, y, z, bank, energy, drag, updraft, gust, wx, wy, wz, lift);
   m.attr("FLIGHT_ROW_DTYPE") = py::dtype::of<FlightRow>();
 

@@ -1,7 +1,8 @@
 // Covariance kernels and the Gaussian-process predictor (docs/kernels.md,
 // docs/gaussian_process.md). Non-dimensional arguments, as in C++.
 
-#include "common.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <memory>
 #include <variant>
@@ -204,7 +205,7 @@ Query query(const py::handle& t, const py::handle& x, const std::string& name) {
 
 }  // namespace
 
-void register_kernels(py::module_& m) {
+void bind_kernels(py::module_& m) {
   // ---- KolmogorovKernel ----
   py::class_<KolmogorovKernel> kol(m, "KolmogorovKernel",
                                    "The paper's continuum kernel (docs/kernels.md#kolmogorovkernel-soaringkernelkolmogorovhpp); "

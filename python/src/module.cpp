@@ -1,114 +1,18 @@
 // The extension module soaring._soaring (docs/python.md). The package
-// soaring (python/soaring/__init__.py) re-exports everything.
+// soaring (python/soaring/__init__.py) re-exports everything. Here: the
+// module's exception type and thread settings; its parts are the bind_*
+// functions of bindings.hpp.
 
-#include "common.hpp"
+#include <soaring/core/errors.hpp>
 
-#include <sstream>
+#include "bindings.hpp"
+
+#include <exception>
+#include <string>
 
 #if defined(_OPENMP)
 #include <omp.h>
 #endif
-
-namespace soaring::python {
-
-std::string shape_text(const py::array& a) {
-  std::ostringstream s;
-  s << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) {
-    if (i > 0) s << ", ";
-    s << a.shape(i);
-  }
-  if (a.ndim() == 1) s << ",";
-  s << ")";
-  return s.str();
-}
-
-void value_error(const std::string& what) { throw py::value_error(what); }
-
-Array as_array(const py::handle& obj, const std::string& name) {
-  if (obj.is_none()) value_error(name + ": expected an array of numbers, got None");
-  // Complex and object arrays are refused rather than silently cast.
-  py::array any;
-  try {
-    any = py::array::ensure(obj);
-  } catch (const py::error_already_set&) {
-    any = py::array();
-  }
-  if (!any || any.dtype().kind() == 'c' || any.dtype().kind() == 'O' ||
-      any.dtype().kind() == 'U' || any.dtype().kind() == 'S')
-    value_error(name + ": expected an array of real numbers");
-  Array a = Array::ensure(any);
-  if (!a) value_error(name + ": expected an array of real numbers");
-  return a;
-}
-
-std::vector<Vec3> as_points(const py::handle& obj, const std::string& name, bool* single) {
-  const Array a = as_array(obj, name);
-  if (single != nullptr) *single = false;
-  if (a.ndim() == 1 && a.shape(0) == 3 && single != nullptr) {
-    *single = true;
-    const double* d = a.data();
-    return {Vec3{d[0], d[1], d[2]}};
-  }
-  if (a.ndim() != 2 || a.shape(1) != 3)
-    value_error(name + ": expected an array of shape (n, 3)" +
-                std::string(single != nullptr ? " or (3,)" : "") + ", got shape " +
-                shape_text(a));
-  const auto n = static_cast<std::size_t>(a.shape(0));
-  std::vector<Vec3> out(n);
-  const double* d = a.data();
-  for (std::size_t i = 0; i < n; ++i) out[i] = Vec3{d[3 * i], d[3 * i + 1], d[3 * i + 2]};
-  return out;
-}
-
-Vec3 as_vec3(const py::handle& obj, const std::string& name) {
-  const Array a = as_array(obj, name);
-  if (a.ndim() != 1 || a.shape(0) != 3)
-    value_error(name + ": expected an array of shape (3,), got shape " + shape_text(a));
-  const double* d = a.data();
-  return {d[0], d[1], d[2]};
-}
-
-std::vector<double> as_values(const py::handle& obj, const std::string& name) {
-  const Array a = as_array(obj, name);
-  return std::vector<double>(a.data(), a.data() + a.size());
-}
-
-py::array_t<double> to_array(std::span<const Vec3> v, bool single) {
-  if (single) return to_array(v[0]);
-  py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
-  double* d = out.mutable_data();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    d[3 * i] = v[i].x;
-    d[3 * i + 1] = v[i].y;
-    d[3 * i + 2] = v[i].z;
-  }
-  return out;
-}
-
-py::array_t<double> to_array(const Vec3& v) {
-  py::array_t<double> out(py::ssize_t{3});
-  double* d = out.mutable_data();
-  d[0] = v.x;
-  d[1] = v.y;
-  d[2] = v.z;
-  return out;
-}
-
-py::array_t<double> to_array(std::span<const double> v) {
-  py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), out.mutable_data());
-  return out;
-}
-
-InitialCondition initial_condition(const std::string& kind) {
-  if (kind == "paper") return InitialCondition::paper;
-  if (kind == "reference") return InitialCondition::reference;
-  throw soaring::invalid_argument("initial", "soaring: invalid initial = " + kind +
-                                                 " (allowed: 'paper' or 'reference')");
-}
-
-}  // namespace soaring::python
 
 PYBIND11_MODULE(_soaring, m) {
   namespace py = pybind11;
@@ -143,7 +47,7 @@ PYBIND11_MODULE(_soaring, m) {
   m.def(
       "set_num_threads",
       [](int n) {
-        if (n < 1) value_error("set_num_threads n: expected an integer >= 1, got " + std::to_string(n));
+        if (n < 1) throw py::value_error("set_num_threads n: expected an integer >= 1, got " + std::to_string(n));
 #if defined(_OPENMP)
         omp_set_num_threads(n);
 #endif
@@ -160,10 +64,10 @@ PYBIND11_MODULE(_soaring, m) {
   });
 
   // Parameter types first: later parts use them as default arguments.
-  register_wind(m);
-  register_dynamics(m);
-  register_kernels(m);
-  register_flight(m);
-  register_env(m);
-  register_study(m);
+  bind_wind(m);
+  bind_dynamics(m);
+  bind_kernels(m);
+  bind_flight(m);
+  bind_env(m);
+  bind_study(m);
 }

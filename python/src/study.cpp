@@ -3,14 +3,15 @@
 // from Python writes the same files as the `study` program, and the study's
 // field seeds.
 
-#include "common.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <soaring/study/cli.hpp>
 #include <soaring/study/tasks.hpp>
 
 namespace soaring::python {
 
-void register_study(py::module_& m) {
+void bind_study(py::module_& m) {
   m.def(
       "field_seed",
       [](std::uint64_t seed, std::uint64_t field) { return soaring::study::field_seed(seed, field); },

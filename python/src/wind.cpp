@@ -1,6 +1,7 @@
 // Scales, WindParams and FourierWind (docs/wind.md, docs/python.md).
 
-#include "common.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <cstdint>
 
@@ -22,7 +23,7 @@ py::object map_values(const py::handle& obj, const char* name, F f) {
 
 }  // namespace
 
-void register_wind(py::module_& m) {
+void bind_wind(py::module_& m) {
   // ---- Scales ----
   py::class_<Scales> scales(m, "Scales",
                             "Units (docs/model.md#units-and-scales): velocity v_c [m/s] and time "

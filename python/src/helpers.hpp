@@ -1,7 +1,10 @@
 #pragma once
-// Shared helpers of the Python bindings (docs/python.md): argument checks that
-// raise ValueError naming the argument and the expected shape, and the
-// conversions between NumPy arrays and the library's Vec3 spans.
+// Shared helpers of the Python bindings (docs/python.md), compiled once
+// (helpers.cpp): argument checks that raise ValueError naming the argument
+// and the expected shape, the conversions between NumPy arrays and the
+// library's Vec3 spans, flight rows and budgets as NumPy objects, the
+// tabulated kernels' type and the parameter structs' bindings. Every
+// binding file includes it; it includes none of theirs.
 //
 // soaring is included before pybind11 (and so before any Eigen include of
 // pybind11's): the GP header suppresses GCC's false AVX-512 warnings only
@@ -59,13 +62,11 @@ struct TabulatedKernel {
   std::variant<Tabulated<KolmogorovKernel>, Tabulated<LatticeKernel>> table;
 };
 
-// Registration of each part of the module (one translation unit each).
-void register_wind(py::module_& m);
-void register_kernels(py::module_& m);
-void register_dynamics(py::module_& m);
-void register_flight(py::module_& m);
-void register_env(py::module_& m);
-void register_study(py::module_& m);
+// Flight rows as a structured array of dtype FLIGHT_ROW_DTYPE (registered by
+// bind_flight) and as a dict of column arrays; an energy budget as a dict.
+py::array_t<FlightRow> rows_array(std::span<const FlightRow> rows);
+py::dict rows_dict(std::span<const FlightRow> rows);
+py::dict budget_dict(const EnergyBudget& b);
 
 }  // namespace soaring::python
 
