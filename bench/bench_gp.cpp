@@ -76,10 +76,11 @@ Path glide_path(std::size_t count, std::uint64_t seed) {
 }
 
 template <class K>
-soaring::GaussianProcess<K> filled(const K& kernel, int memory, soaring::GpParams params = {}) {
-  params.memory = memory;
+soaring::GaussianProcess<K> filled(const K& kernel, int memory_samples,
+                                   soaring::GpParams params = {}) {
+  params.memory_samples = memory_samples;
   soaring::GaussianProcess<K> gp(kernel, params);
-  const Path p = glide_path(static_cast<std::size_t>(memory) + 7, 1);
+  const Path p = glide_path(static_cast<std::size_t>(memory_samples) + 7, 1);
   for (std::size_t i = 0; i < p.t.size(); ++i)
     gp.observe(p.t[i], p.x[i], p.w[i]);
   return gp;

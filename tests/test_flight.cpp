@@ -139,7 +139,7 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     using Gp = GaussianProcess<Tabulated<KolmogorovKernel>>;
     const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wind.params()), 20.0, 40.0);
     GpParams gp_params;
-    gp_params.memory = 10;
+    gp_params.memory_samples = 10;
     MctsParams mp;
     mp.playouts = 300;
     mp.segment_map = fast;

@@ -164,12 +164,12 @@ TEST_CASE("GpParams: bad values throw soaring::invalid_argument naming the param
   };
   GpParams p;
   CHECK_NOTHROW(p.validate());
-  p.memory = 0;
-  throws(p, "GpParams.memory");
-  p.memory = -5;
-  throws(p, "GpParams.memory");
-  p.memory = GpParams::max_memory + 1;
-  throws(p, "GpParams.memory");
+  p.memory_samples = 0;
+  throws(p, "GpParams.memory_samples");
+  p.memory_samples = -5;
+  throws(p, "GpParams.memory_samples");
+  p.memory_samples = GpParams::max_memory_samples + 1;
+  throws(p, "GpParams.memory_samples");
   p = {};
   for (double bad : {0.0, -1e-6, 2.0, std::nan("")}) {
     p.nugget = bad;
@@ -223,7 +223,7 @@ TEST_CASE("bordering phase: A^{-1} and predictions equal a fresh factorisation a
   GaussianProcess<SeExpKernel> gp(SeExpKernel{1.0, 20.0}, p);
   GlidePath path(11);
   double worst_inverse = 0.0, worst_mean = 0.0;
-  for (int n = 1; n <= p.memory; ++n) {
+  for (int n = 1; n <= p.memory_samples; ++n) {
     gp.observe(path.t, path.x, path.random_wind(0.1));
     const Fresh<SeExpKernel> fresh(gp);
     CAPTURE(n);
@@ -254,7 +254,7 @@ TEST_CASE("10^4 window slides: the Woodbury inverse stays equal to a fresh facto
   GpParams p;  // M = 50, refactor_every = 200
   GaussianProcess<SeExpKernel> gp(SeExpKernel{1.0, 20.0}, p);
   GlidePath path(7);
-  for (int i = 0; i < p.memory; ++i, path.advance())
+  for (int i = 0; i < p.memory_samples; ++i, path.advance())
     gp.observe(path.t, path.x, path.random_wind(0.1));
   const std::uint64_t before = gp.refactorizations();
   constexpr int slides = 10000;
@@ -288,7 +288,7 @@ TEST_CASE("10^4 slides without periodic refactorisation: the residual guard boun
   q.refactor_every = 1 << 30;
   GaussianProcess<SeExpKernel> g(SeExpKernel{1.0, 20.0}, q);
   GlidePath path(8);
-  for (int s = 0; s < 10000 + q.memory; ++s, path.advance())
+  for (int s = 0; s < 10000 + q.memory_samples; ++s, path.advance())
     g.observe(path.t, path.x, path.random_wind(0.1));
   const Fresh<SeExpKernel> fresh(g);
   const double inverse_error = fresh.inverse_error();
@@ -341,7 +341,7 @@ TEST_CASE("at an observed point the mean is the observation up to the nugget, va
   // residual of the solve; it and the rounding of the sums k*^T alpha (here and
   // in the check) are each <= n eps sum_j |A_ij alpha_j|.
   GpParams p;
-  p.memory = 20;
+  p.memory_samples = 20;
   const SeExpKernel kernel{1.0, 20.0};
   GaussianProcess<SeExpKernel> gp(kernel, p);
   GlidePath path(5);
@@ -470,7 +470,7 @@ TEST_CASE("frozen FourierWind: the mean predicts the wind ahead, error grows wit
 
 TEST_CASE("bad observations throw and leave the window unchanged") {
   GpParams p;
-  p.memory = 8;
+  p.memory_samples = 8;
   for (int filled : {3, 8}) {  // while filling, and once full (Woodbury slides)
     CAPTURE(filled);
     GaussianProcess<SeExpKernel> gp(SeExpKernel{1.0, 20.0}, p);
@@ -512,7 +512,7 @@ TEST_CASE("bad observations throw and leave the window unchanged") {
 
 TEST_CASE("clear() empties the window; sample() checks its index") {
   GpParams p;
-  p.memory = 6;
+  p.memory_samples = 6;
   const SeExpKernel kernel{1.0, 20.0};
   GaussianProcess<SeExpKernel> gp(kernel, p);
   GlidePath path(23);
@@ -536,7 +536,7 @@ TEST_CASE("clear() empties the window; sample() checks its index") {
 TEST_CASE("refactorisations: every R updates, and when an update is ill-conditioned") {
   SUBCASE("scheduled: the counter increments every R updates") {
     GpParams p;
-    p.memory = 10;
+    p.memory_samples = 10;
     p.refactor_every = 7;
     GaussianProcess<SeExpKernel> gp(SeExpKernel{1.0, 20.0}, p);
     // Samples 5 l_c apart: K <= e^-12.5, A ~ I, so no guard ever fires and
@@ -549,7 +549,7 @@ TEST_CASE("refactorisations: every R updates, and when an update is ill-conditio
   }
   SUBCASE("pivot guard: a repeated sample with a tiny nugget") {
     GpParams p;
-    p.memory = 3;
+    p.memory_samples = 3;
     p.nugget = 1e-12;      // the Schur complement of a repeat is ~2 nugget = 2e-12 < min_pivot
     p.max_residual = 0.5;  // switch the residual guard off: only the pivot guards act
     const SeExpKernel kernel{1.0};
@@ -579,7 +579,7 @@ TEST_CASE("refactorisations: every R updates, and when an update is ill-conditio
   }
   SUBCASE("residual guard: a nearly singular window refactorises on every update") {
     GpParams p;
-    p.memory = 4;
+    p.memory_samples = 4;
     p.nugget = 1e-12;  // a pair 1e-7 apart: eigenvalue ~1e-12, cond(A) ~ 2e12
     GaussianProcess<SeExpKernel> gp(SeExpKernel{1.0}, p);
     gp.observe(0.0, {0.0, 0.0, 0.0}, {0.1, 0.0, 0.0});
@@ -608,7 +608,7 @@ TEST_CASE("a kernel that is not positive definite still gets an inverse (LDLT fa
   // T the 0/1 nearest-neighbour matrix, eigenvalues 1 + nu + 2 cos(k pi / 11)
   // in [-0.92, 2.92]: indefinite but safely invertible (M = 10).
   GpParams p;
-  p.memory = 10;
+  p.memory_samples = 10;
   p.refactor_every = 1;  // factorise every time, so LLT meets the indefinite A
   GaussianProcess<TopHatKernel> gp(TopHatKernel{}, p);
   for (int i = 0; i < 10; ++i)
@@ -820,7 +820,7 @@ template <class Slice>
 TEST_CASE("at_time: staleness, refill, empty window, bad time, threads") {
   WindParams wp;
   const Tabulated<KolmogorovKernel> table(KolmogorovKernel(wp), 50.0, 30.0);
-  GaussianProcess<Tabulated<KolmogorovKernel>> gp(table, GpParams{.memory = 20});
+  GaussianProcess<Tabulated<KolmogorovKernel>> gp(table, GpParams{.memory_samples = 20});
   // Empty window: the prior.
   const auto empty = gp.at_time(1.0);
   CHECK(empty.valid());
@@ -962,10 +962,10 @@ struct FreshVariance {
 // sample to `ahead` t_c after the newest one. Returns the largest relative
 // difference seen; `tolerance` is the relative bound checked.
 template <class K>
-double check_variance_fresh(const K& kernel, int memory, std::span<const int> checks, double ahead,
-                            double tolerance, std::uint64_t seed) {
+double check_variance_fresh(const K& kernel, int memory_samples, std::span<const int> checks,
+                            double ahead, double tolerance, std::uint64_t seed) {
   GpParams p;
-  p.memory = memory;
+  p.memory_samples = memory_samples;
   GaussianProcess<K> gp(kernel, p);
   GlidePath path(seed);
   std::deque<GpSample> record;
@@ -978,7 +978,7 @@ double check_variance_fresh(const K& kernel, int memory, std::span<const int> ch
       const Vec3 w = path.random_wind(0.1);
       gp.observe(path.t, path.x, w);
       record.push_back({path.t, path.x, w});
-      if (static_cast<int>(record.size()) > memory) record.pop_front();
+      if (static_cast<int>(record.size()) > memory_samples) record.pop_front();
     }
     REQUIRE(gp.size() == static_cast<int>(record.size()));
     const FreshVariance<K> fresh(kernel, record, p.nugget);
@@ -1062,7 +1062,7 @@ TEST_CASE("calibration in FourierWind: with the LatticeKernel prior E[error^2 / 
   const LatticeKernel lattice(wp);
   const Tabulated<KolmogorovKernel> continuum(KolmogorovKernel(wp), 50.0, 30.0);
   GpParams gp_params;
-  gp_params.memory = 20;
+  gp_params.memory_samples = 20;
   constexpr int fields = 128, gliders = 4;
   constexpr double lead = 2.0;
   const CounterRng rng(77, RngDomain::user);
@@ -1093,7 +1093,7 @@ TEST_CASE("calibration in FourierWind: with the LatticeKernel prior E[error^2 / 
       gc.emplace_back(continuum, gp_params);
     }
     std::vector<Vec3> xs(gliders), ws(gliders);
-    for (int i = 0; i < gp_params.memory; ++i) {
+    for (int i = 0; i < gp_params.memory_samples; ++i) {
       if (i > 0) {
         for (auto& p : paths) p.advance();
         wind.advance(0.5);

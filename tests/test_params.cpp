@@ -344,9 +344,10 @@ TEST_CASE("MctsParams and the planner's grids reject bad values by name") {
 TEST_CASE("predictor, kernel and flight parameters reject bad values by name") {
   std::vector<Case> cases;
   const auto validate_gp_params = [](const GpParams& p) { p.validate(); };
-  member<GpParams, int>(cases, {}, validate_gp_params, "GpParams.memory",
-                        [](GpParams& p, int v) { p.memory = v; },
-                        {1, 50, GpParams::max_memory}, {0, -1, GpParams::max_memory + 1, int_min_});
+  member<GpParams, int>(cases, {}, validate_gp_params, "GpParams.memory_samples",
+                        [](GpParams& p, int v) { p.memory_samples = v; },
+                        {1, 50, GpParams::max_memory_samples},
+                        {0, -1, GpParams::max_memory_samples + 1, int_min_});
   member<GpParams, double>(cases, {}, validate_gp_params, "GpParams.nugget",
                            [](GpParams& p, double v) { p.nugget = v; },
                            {tiny_, 1e-6, 1.0}, {0.0, -1e-6, next(1.0, 2.0), nan_, inf_, -inf_});
@@ -362,8 +363,9 @@ TEST_CASE("predictor, kernel and flight parameters reject bad values by name") {
   const auto gp_ctor = [](const GpParams& p) {
     (void)GaussianProcess<SquaredExponentialKernel>(SquaredExponentialKernel{}, p);
   };
-  member<GpParams, int>(cases, {}, gp_ctor, "GaussianProcess(GpParams.memory)",
-                        [](GpParams& p, int v) { p.memory = v; }, {1}, {0}, "GpParams.memory");
+  member<GpParams, int>(cases, {}, gp_ctor, "GaussianProcess(GpParams.memory_samples)",
+                        [](GpParams& p, int v) { p.memory_samples = v; }, {1}, {0},
+                        "GpParams.memory_samples");
   member<double, double>(
       cases, 1.0,
       [](const double& s2) {

@@ -61,16 +61,16 @@ struct Window {
   std::uint64_t since_refactor = 0;  // updates since the last refactorisation
   double max_condition = 1.0;        // of A over those updates
 
-  Window(K k, int memory, double step_length, const SlidingInverse::Guard& guard,
+  Window(K k, int memory_samples, double step_length, const SlidingInverse::Guard& guard,
          std::uint64_t seed, double nugget = 1e-6)
       : kernel(std::move(k)),
         diagonal(static_cast<double>(kernel(0.0, 0.0)) + nugget),
-        inverse(memory, diagonal, guard),
-        t(static_cast<std::size_t>(memory), 0.0),
-        x(static_cast<std::size_t>(memory)),
+        inverse(memory_samples, diagonal, guard),
+        t(static_cast<std::size_t>(memory_samples), 0.0),
+        x(static_cast<std::size_t>(memory_samples)),
         rng(seed, RngDomain::user),
         step(step_length),
-        truth(Eigen::MatrixXd::Zero(memory, memory)) {}
+        truth(Eigen::MatrixXd::Zero(memory_samples, memory_samples)) {}
 
   // Pushes the next sample of the path (or the sample (ts, xs)); entry
   // `perturbed` of the new column, if >= 0, is put off by `delta`.
@@ -153,15 +153,15 @@ Comparison compare(const Window<K>& w, const Eigen::MatrixXd& a) {
 // hide it from the comparison).
 template <class K>
 void slide_and_compare(const K& kernel, double step) {
-  for (const int memory : {1, 2, 5, 20, 50, 100}) {
-    CAPTURE(memory);
-    Window<K> w(kernel, memory, step, updates_only, 7);
+  for (const int memory_samples : {1, 2, 5, 20, 50, 100}) {
+    CAPTURE(memory_samples);
+    Window<K> w(kernel, memory_samples, step, updates_only, 7);
     int rejected = 0;
     double worst = 0.0, worst_share = 0.0;
     constexpr int slides = 400;
-    for (int s = 0; s < memory + slides; ++s) {
+    for (int s = 0; s < memory_samples + slides; ++s) {
       rejected += w.push_next() ? 0 : 1;
-      if (s < memory - 1 || (s - memory + 1) % 25 != 0)
+      if (s < memory_samples - 1 || (s - memory_samples + 1) % 25 != 0)
         continue;
       const Eigen::MatrixXd a = w.matrix();
       CHECK(Eigen::MatrixXd(w.inverse.matrix()) == a);
@@ -170,9 +170,9 @@ void slide_and_compare(const K& kernel, double step) {
       worst = std::max(worst, c.error);
       worst_share = std::max(worst_share, c.error / c.tolerance);
     }
-    MESSAGE("M = " << memory << ": max relative |A^-1 - fresh| = " << worst << " ("
+    MESSAGE("M = " << memory_samples << ": max relative |A^-1 - fresh| = " << worst << " ("
                    << worst_share << " of the tolerance), max kappa = " << w.max_condition);
-    CHECK(w.inverse.size() == memory);
+    CHECK(w.inverse.size() == memory_samples);
     CHECK(rejected == 0);
     CHECK(w.inverse.refactorizations() == 0);
     CHECK(w.inverse.last_residual() <= updates_only.max_residual);
@@ -196,15 +196,15 @@ TEST_CASE("SlidingInverse: the comparison detects a perturbed column") {
   // window inverts what it was given, which is no longer the true A, and the
   // comparison against the true A sees the difference.
   const SquaredExponentialKernel kernel{1.0, 20.0, 1.0};
-  constexpr int memory = 20;
-  Window<SquaredExponentialKernel> w(kernel, memory, 1.0, updates_only, 11);
-  for (int s = 0; s < memory + 100; ++s)
+  constexpr int memory_samples = 20;
+  Window<SquaredExponentialKernel> w(kernel, memory_samples, 1.0, updates_only, 11);
+  for (int s = 0; s < memory_samples + 100; ++s)
     w.push_next();
   const Comparison before = compare(w, w.matrix());
   CHECK(before.error <= before.tolerance);
 
   const int j = w.inverse.next_slot();
-  const int i = (j + 3) % memory;
+  const int i = (j + 3) % memory_samples;
   CHECK(w.push(w.time, w.position, i, 1e-6));  // a Woodbury update, accepted
   const Eigen::MatrixXd truth = w.matrix();
   const Eigen::MatrixXd stored = w.inverse.matrix();

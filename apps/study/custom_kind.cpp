@@ -33,7 +33,7 @@ struct SquaredExponentialPartial {
     kernel.sigma2 = std::pow(sc.velocity_to_nd(wind.sigma), 2);
     kernel.validate();
     GpParams gp_params;
-    gp_params.memory = task.configuration().memory;
+    gp_params.memory_samples = task.configuration().memory_samples;
     using Gp = GaussianProcess<SquaredExponentialKernel>;
     for (int g = 0; g < task.count(); ++g)
       task.add(MctsPilot<Gp, D>(Gp(kernel, gp_params), task.dynamics(), task.config().planner,

@@ -75,9 +75,9 @@ Path random_glide(const soaring::Scales& s, double box, double duration, double 
 }
 
 template <class Kernel>
-soaring::GaussianProcess<Kernel> make_gp(const Kernel& k, int memory) {
+soaring::GaussianProcess<Kernel> make_gp(const Kernel& k, int memory_samples) {
   soaring::GpParams gp_params;
-  gp_params.memory = memory;
+  gp_params.memory_samples = memory_samples;
   return soaring::GaussianProcess<Kernel>(k, gp_params);
 }
 
@@ -86,14 +86,15 @@ soaring::GaussianProcess<Kernel> make_gp(const Kernel& k, int memory) {
 int main(int argc, char** argv) {
   CLI::App app{"GP reconstruction of a wind slice and prediction errors along random glides"};
   std::string output = "results/gp_prediction";
-  int fields = 10, gliders = 20, memory = 50;
+  int fields = 10, gliders = 20, memory_samples = 50;
   double fly = 25.0;
   soaring::WindParams wind;
   wind.tau_c = soaring::WindParams::frozen;
   app.add_option("--output,-o", output, "output directory");
   app.add_option("--fields", fields, "frozen fields for the lead-time errors")->check(CLI::PositiveNumber);
   app.add_option("--gliders", gliders, "gliders per field")->check(CLI::PositiveNumber);
-  app.add_option("--memory", memory, "GP window M (samples every 0.5 s)")->check(CLI::PositiveNumber);
+  app.add_option("--memory-samples", memory_samples, "GP window M (samples every 0.5 s)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--fly", fly, "random flight before predicting [s]")->check(CLI::PositiveNumber);
   app.add_option("--n", wind.n, "Fourier modes per axis");
   app.add_option("--sigma", wind.sigma, "per-component RMS wind [m/s]");
@@ -179,8 +180,8 @@ int main(int argc, char** argv) {
         // Path sampled every 0.05 s so every lead lands on a path point.
         const Path path = random_glide(s, box, fly_nd + s.time_to_nd(leads.back()),
                                        s.time_to_nd(0.05), p.seed, static_cast<std::uint64_t>(g));
-        auto gp_c = make_gp(continuum, memory);
-        auto gp_l = make_gp(lattice, memory);
+        auto gp_c = make_gp(continuum, memory_samples);
+        auto gp_l = make_gp(lattice, memory_samples);
         const long every = std::lround(dt / s.time_to_nd(0.05));
         const long now = std::lround(fly_nd / s.time_to_nd(0.05));
         for (long i = 0; i <= now; i += every) {

@@ -21,7 +21,7 @@
 // which tiny-spread situations do not dominate). Prints a
 // Markdown table (docs/planning.md); --csv writes one row per situation.
 //
-//   planning_accuracy [--situations 50] [--playouts 10000] [--memory 40]
+//   planning_accuracy [--situations 50] [--playouts 10000] [--memory-samples 40]
 //                     [--map true] [--batch 8] [--grid 0] [--predictors both] [--seed 1]
 
 #include <CLI/CLI.hpp>
@@ -89,7 +89,7 @@ double relative_error(const MctsDecision& a, const MctsDecision& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"soaring planning_accuracy: fast and coarse planners against the reference"};
-  int situations = 50, memory = 40, playouts = 10000;
+  int situations = 50, memory_samples = 40, playouts = 10000;
   double grid = 0.0;
   bool map = true;
   int batch = 8;
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   app.add_option("--situations", situations, "situations per tau_c and predictor")
       ->check(CLI::Range(1, 100000));
   app.add_option("--playouts", playouts, "MCTS playouts per decision")->check(CLI::Range(1, 10000000));
-  app.add_option("--memory", memory, "GP memory M")->check(CLI::Range(1, 200));
+  app.add_option("--memory-samples", memory_samples, "GP memory M")->check(CLI::Range(1, 200));
   app.add_option("--grid", grid, "wind grid spacing of the fast planner [m] (0: none)")
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--map", map, "segment flow map in the fast planner (default true)");
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
     fast.validate();
     reference.validate();
     GpParams gp_params;
-    gp_params.memory = memory;
+    gp_params.memory_samples = memory_samples;
     gp_params.validate();
     const double l = glider.params().scales.length();
     const double t = glider.params().scales.time_to_nd(25.0);
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
       wp.seed = seed;
       wp.tau_c = tau;
       FourierWind wind(wp);
-      const PartialKernel table = partial_kernel_table(wp, glider.params(), coarse, memory);
+      const PartialKernel table = partial_kernel_table(wp, glider.params(), coarse, memory_samples);
       Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
       for (int i = 0; i < situations; ++i) {
         const auto id = static_cast<std::uint64_t>(i);

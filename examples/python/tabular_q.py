@@ -139,7 +139,8 @@ def main(argv=None):
     ap.add_argument("--test-fields", type=int, default=3, help="held-out test fields 1000..")
     ap.add_argument("--test-gliders", type=int, default=8, help="gliders per held-out test field")
     ap.add_argument("--playouts", type=int, default=10000, help="MCTS playouts per decision (baselines)")
-    ap.add_argument("--memory", type=int, default=40, help="partial-information GP memory M (samples)")
+    ap.add_argument("--memory-samples", type=int, default=40,
+                    help="partial-information GP memory M (samples)")
     ap.add_argument("--seed", type=int, default=1, help="study seed of the fields; training RNG")
     ap.add_argument("--png", default=None, help="write the learning-curve figure here")
     ap.add_argument("--json", default=None, help="write the numbers here")
@@ -147,7 +148,7 @@ def main(argv=None):
     o = ap.parse_args(argv)
     if o.quick:
         o.episodes, o.gliders, o.seconds, o.t0, o.n = 4, 3, 10.0, 2.0, 8
-        o.train_fields, o.test_fields, o.test_gliders, o.playouts, o.memory = 2, 1, 2, 50, 10
+        o.train_fields, o.test_fields, o.test_gliders, o.playouts, o.memory_samples = 2, 1, 2, 50, 10
         o.val_fields, o.val_gliders = 1, 2
     soaring.set_num_threads(1)  # small batches: forking costs more than it saves
 
@@ -156,10 +157,12 @@ def main(argv=None):
     common = dict(wind=wind, episode_seconds=o.seconds, seed=o.seed, history=2, planner=planner)
     rng = np.random.default_rng(o.seed)
     started = time.perf_counter()
-    train_env = SoaringVectorEnv(num_gliders=o.gliders, fields=o.train_fields, memory=0, **common)
+    train_env = SoaringVectorEnv(num_gliders=o.gliders, fields=o.train_fields, memory_samples=0,
+                                 **common)
     # Validation: the greedy policy on fields 500.. (neither trained on nor tested).
     val_fields = list(range(500, 500 + o.val_fields))
-    val_env = SoaringVectorEnv(num_gliders=o.val_gliders, fields=val_fields, memory=0, **common)
+    val_env = SoaringVectorEnv(num_gliders=o.val_gliders, fields=val_fields, memory_samples=0,
+                               **common)
     val_episodes = [(k, list(range(o.val_gliders))) for k in val_fields]
     feats = Features(val_env)
 
@@ -177,7 +180,7 @@ def main(argv=None):
     test_fields = list(range(1000, 1000 + o.test_fields))
     gliders = list(range(o.test_gliders))
     test_env = SoaringVectorEnv(num_gliders=o.test_gliders, gliders_per_field=max(20, o.test_gliders),
-                                fields=test_fields, memory=o.memory, **common)
+                                fields=test_fields, memory_samples=o.memory_samples, **common)
     episodes = [(k, gliders) for k in test_fields]
     policies = {
         "Q-learning (greedy)": GreedyPolicy(q, Features(test_env)),

@@ -13,7 +13,7 @@
 // of the paper's glider (docs/dynamics.md).
 //
 //   quickstart [--n 64] [--tau-c 32] [--sigma 1] [--seed 1] [--time 100]
-//              [--gliders 2] [--memory 40] [--playouts 10000] [--csv tracks.csv]
+//              [--gliders 2] [--memory-samples 40] [--playouts 10000] [--csv tracks.csv]
 //              [--dynamics glider|sailplane] [--sailplane-cd0 0.00947]
 //              [--sailplane-k 0.0165] [--wing-loading 35]
 
@@ -39,7 +39,7 @@ struct Options {
   soaring::WindParams wind;
   double duration = 100.0;
   int per_kind = 2;
-  int memory = 40;
+  int memory_samples = 40;
   soaring::MctsParams planner;  // depth 20, 10^4 playouts, C = 0.5
   std::string csv;
 };
@@ -50,12 +50,12 @@ void fly(const D& dynamics, const Options& o) {
   using namespace soaring;
   FourierWind wind(o.wind);
   GpParams gp_params;
-  gp_params.memory = o.memory;
+  gp_params.memory_samples = o.memory_samples;
   gp_params.validate();
   o.planner.validate();
 
   FullPredictor full(wind, full_information_params(dynamics, o.planner));
-  const PartialKernel table = partial_kernel_table(o.wind, dynamics, o.planner, o.memory);
+  const PartialKernel table = partial_kernel_table(o.wind, dynamics, o.planner, o.memory_samples);
   StudyFlightOf<D> flight(wind, dynamics);
   flight.on_decision([&](const FourierWind& f) { full.update(f); });
   std::vector<std::string> kind;
@@ -70,7 +70,7 @@ void fly(const D& dynamics, const Options& o) {
     flight.add(PartialPilotOf<D>(PartialPredictor(table, gp_params), dynamics, o.planner,
                                  o.wind.seed, id++),
                start);
-    kind.push_back("partial M=" + std::to_string(o.memory));
+    kind.push_back("partial M=" + std::to_string(o.memory_samples));
   }
 
   std::fprintf(stderr, "quickstart: N = %d, tau_c = %g s, %d gliders, %g s of flight\n",
@@ -120,7 +120,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.wind.seed, "random seed (field, starts, planners)");
   app.add_option("--time", o.duration, "flight time [s]")->check(CLI::PositiveNumber);
   app.add_option("--gliders", o.per_kind, "gliders of each kind")->check(CLI::Range(1, 100));
-  app.add_option("--memory", o.memory, "partial-information memory M (samples, 0.5 s apart)");
+  app.add_option("--memory-samples", o.memory_samples,
+                 "partial-information memory M (samples, 0.5 s apart)");
   app.add_option("--playouts", o.planner.playouts, "MCTS playouts per decision");
   app.add_option("--depth", o.planner.depth, "MCTS depth (decisions of 0.5 s)");
   app.add_option("--csv", o.csv, "write every glider's track (t, x, y, z, ...) to this CSV");

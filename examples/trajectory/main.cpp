@@ -4,7 +4,7 @@
 // considered at one decision). Writes two CSVs; examples/plots/trajectory.py draws them
 // (docs/figures/trajectory.png).
 //
-//   trajectory [--out trajectory_out] [--time 60] [--tree-at 30] [--memory 40]
+//   trajectory [--out trajectory_out] [--time 60] [--tree-at 30] [--memory-samples 40]
 //              [--playouts 10000] [--seed 3] [--n 64] [--sigma 1]
 //
 // <out>/path.csv  t_s,x_m,y_m,z_m,bank_deg,energy_m,wx_mps,wy_mps,wz_mps
@@ -25,13 +25,13 @@ int main(int argc, char** argv) {
   wind_params.seed = 3;
   std::string out = "trajectory_out";
   double duration = 60.0, tree_at = 30.0;
-  int memory = 40;
+  int memory_samples = 40;
   soaring::MctsParams planner;
   app.add_option("--out", out, "output directory");
   app.add_option("--time", duration, "flight time [s]")->check(CLI::PositiveNumber);
   app.add_option("--tree-at", tree_at, "time of the decision whose tree is written [s]")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--memory", memory, "GP memory M (samples, 0.5 s apart)");
+  app.add_option("--memory-samples", memory_samples, "GP memory M (samples, 0.5 s apart)");
   app.add_option("--playouts", planner.playouts, "MCTS playouts per decision");
   app.add_option("--seed", wind_params.seed, "random seed");
   app.add_option("--n", wind_params.n, "Fourier modes per axis");
@@ -49,11 +49,11 @@ int main(int argc, char** argv) {
     detail::require(first + 0.5 * interval <= duration, "--tree-at", tree_at,
                     "a time before the end of the flight (--time)");
     GpParams gp_params;
-    gp_params.memory = memory;
+    gp_params.memory_samples = memory_samples;
     planner.validate();
     FourierWind wind(wind_params);
     const PartialKernel table =
-        partial_kernel_table(wind_params, glider.params(), planner, memory);
+        partial_kernel_table(wind_params, glider.params(), planner, memory_samples);
     Flight<FourierWind, Glider, PartialPilot> flight(wind, glider);
     flight.add(
         PartialPilot(PartialPredictor(table, gp_params), glider, planner, wind_params.seed, 0),

@@ -76,7 +76,7 @@ def glider_climb_rate(track, t0, t1, record_interval=0.5, column="z"):
 
 
 def fly(wind, kinds=KINDS, gliders=2, duration=100.0, *, dynamics=None, planner=None,
-        memory=40, flight=None, initial="paper"):
+        memory_samples=40, flight=None, initial="paper"):
     """Flies gliders of the study's kinds in one field, as the study does.
 
     ``wind`` is a ``WindParams`` (a fresh field is built) or a ``FourierWind``
@@ -101,7 +101,8 @@ def fly(wind, kinds=KINDS, gliders=2, duration=100.0, *, dynamics=None, planner=
     for kind in kinds:
         for g in range(gliders):
             start = initial_state(dynamics, field.box_length, seed, g, initial)
-            index[kind, g] = f.add(kind, start, seed, g, planner=planner, memory=memory)
+            index[kind, g] = f.add(kind, start, seed, g, planner=planner,
+                                   memory_samples=memory_samples)
     f.run(duration)
     return {kind: [f.track(index[kind, g]) for g in range(gliders)] for kind in kinds}
 

@@ -36,7 +36,7 @@ partial-information glider knows,
   predicted mean wind ``gp{p}_mean_x, _y, _z`` [m/s] and variance
   ``gp{p}_var`` [m^2/s^2] there, at the time the glider would reach it at its
   current ground speed. The GP is the partial-information glider's
-  (``memory`` samples, the Kolmogorov kernel table of the study).
+  (``memory_samples`` samples, the Kolmogorov kernel table of the study).
 
 Reward: the energy gain over the decision interval, the change of the energy
 height ``V^2 / (2 g) + z`` [m] (``info["energy"]``). Episodes last
@@ -101,7 +101,7 @@ class _Core:
     render_mode = None
 
     def __init__(self, *, wind=None, dynamics=None, episode_seconds=100.0, fields=10, seed=1,
-                 gliders_per_field=20, history=8, memory=40, gp_points=(), planner=None,
+                 gliders_per_field=20, history=8, memory_samples=40, gp_points=(), planner=None,
                  flight=None, initial="paper", num_gliders=1):
         self.wind_params = _soaring.WindParams() if wind is None else wind.copy()
         self.wind_params.validate()
@@ -134,10 +134,11 @@ class _Core:
         gp = np.asarray(gp_points, dtype=np.float64).reshape(-1, 3) if len(gp_points) else np.zeros((0, 3))
         self.gp_points = gp
         self.history = int(history)
-        self.memory = int(memory)
+        self.memory_samples = int(memory_samples)
         self.core = _soaring.EnvCore(
             self.wind_params, self.dynamics, flight=self.flight_params, history=self.history,
-            memory=self.memory, gp_points=gp, planner=self.planner, initial=initial)
+            memory_samples=self.memory_samples, gp_points=gp, planner=self.planner,
+            initial=initial)
         self.observation_names = observation_names(self.history, len(gp))
         moves = self.core.all_moves
         self.move_offset = int(min(moves))
@@ -263,8 +264,8 @@ class SoaringEnv(_Core, _EnvBase):
     ``episode_seconds`` (100), ``fields`` (a count, fields 0..count-1, or a
     list of field indices), ``seed`` (the study's seed of the field seeds, 1),
     ``gliders_per_field`` (the glider indices drawn from, 20), ``history``
-    (samples in the observation, 8), ``memory`` (GP window M, 40; 0 disables
-    the GP and the partial-information baseline), ``gp_points`` ((P, 3)
+    (samples in the observation, 8), ``memory_samples`` (GP window M, 40; 0
+    disables the GP and the partial-information baseline), ``gp_points`` ((P, 3)
     offsets [m]), ``planner`` (MctsParams of the MCTS baselines and the GP's
     kernel table), ``flight`` (FlightParams), ``initial`` ("paper").
 

@@ -72,7 +72,7 @@ struct EnvConfig {
   WindParams wind;                 // seed replaced by the episode's field seed
   FlightParams flight;
   int history = 8;                 // samples in the observation
-  int memory = 40;                 // GP window (0: no GP)
+  int memory_samples = 40;         // GP window M (0: no GP)
   std::vector<Vec3> gp_points;     // forward, left, up [m] in the heading frame
   MctsParams planner;
   InitialCondition initial = InitialCondition::paper;
@@ -110,14 +110,14 @@ class EnvCore final : public AnyEnv {
     config_.flight.validate(dynamics_.dt());
     detail::require(config_.history >= 1 && config_.history <= 4096, "history", config_.history,
                     "an integer in [1, 4096]");
-    if (config_.memory != 0) {
+    if (config_.memory_samples != 0) {
       GpParams gp;
-      gp.memory = config_.memory;
+      gp.memory_samples = config_.memory_samples;
       gp.validate();
     }
-    detail::require(config_.memory > 0 || config_.gp_points.empty(), "gp_points",
+    detail::require(config_.memory_samples > 0 || config_.gp_points.empty(), "gp_points",
                     static_cast<double>(config_.gp_points.size()),
-                    "empty when memory = 0 (no Gaussian process)");
+                    "empty when memory_samples = 0 (no Gaussian process)");
     for (const Vec3& p : config_.gp_points)
       detail::require(is_finite(p), "gp_points", p.x, "finite offsets [m]");
     const auto multiple = [&](double interval, const char* name) {
@@ -146,16 +146,16 @@ class EnvCore final : public AnyEnv {
     field_seed_ = field_seed;
     ids_ = gliders;
     wind_ = std::make_unique<FourierWind>(initial_field(field_seed));
-    if (config_.memory > 0 && !table_)
-      table_.emplace(partial_kernel_table(config_.wind, dynamics_, config_.planner, config_.memory,
-                                          config_.flight.sample_interval));
+    if (config_.memory_samples > 0 && !table_)
+      table_.emplace(partial_kernel_table(config_.wind, dynamics_, config_.planner,
+                                          config_.memory_samples, config_.flight.sample_interval));
     flight_ = std::make_unique<EnvFlight>(*wind_, dynamics_, config_.flight);
     GpParams gp;
-    gp.memory = std::max(1, config_.memory);
+    gp.memory_samples = std::max(1, config_.memory_samples);
     for (std::uint64_t id : ids_) {
       auto slot = std::make_unique<EnvSlot>();
       slot->keep = static_cast<std::size_t>(config_.history);
-      if (config_.memory > 0) slot->gp = std::make_unique<PartialPredictor>(*table_, gp);
+      if (config_.memory_samples > 0) slot->gp = std::make_unique<PartialPredictor>(*table_, gp);
       flight_->add(EnvPilot<D>(slot.get()),
                    initial_state(dynamics_, wind_->box_length(), field_seed, id, config_.initial));
       slots_.push_back(std::move(slot));
@@ -209,9 +209,10 @@ class EnvCore final : public AnyEnv {
       return out;
     }
     if (kind == "partial") {
-      if (config_.memory <= 0)
-        throw soaring::invalid_argument("memory", "soaring: invalid memory = 0 (allowed: >= 1 "
-                                                  "for the partial-information planner)");
+      if (config_.memory_samples <= 0)
+        throw soaring::invalid_argument("memory_samples",
+                                        "soaring: invalid memory_samples = 0 (allowed: >= 1 "
+                                        "for the partial-information planner)");
       if (partial_planners_.empty())
         for (std::uint64_t id : ids_)
           partial_planners_.push_back(std::make_unique<Mcts<PartialPredictor, D>>(
@@ -405,14 +406,14 @@ void bind_env(py::module_& m) {
                         "one decision interval per step, with the study's planners as "
                         "baselines. Use soaring.env.SoaringEnv.")
       .def(py::init([](const WindParams& wind, const py::object& dynamics,
-                       const FlightParams& flight, int history, int memory,
+                       const FlightParams& flight, int history, int memory_samples,
                        const py::object& gp_points, const MctsParams& planner,
                        const std::string& initial, std::size_t field_cache) {
              EnvConfig c;
              c.wind = wind;
              c.flight = flight;
              c.history = history;
-             c.memory = memory;
+             c.memory_samples = memory_samples;
              if (!gp_points.is_none()) {
                const Array a = as_array(gp_points, "gp_points");
                if (a.size() > 0) c.gp_points = as_points(gp_points, "gp_points", nullptr);
@@ -431,7 +432,8 @@ void bind_env(py::module_& m) {
              return e;
            }),
            py::arg("wind"), py::arg("dynamics"), py::kw_only(),
-           py::arg("flight") = FlightParams{}, py::arg("history") = 8, py::arg("memory") = 40,
+           py::arg("flight") = FlightParams{}, py::arg("history") = 8,
+           py::arg("memory_samples") = 40,
            py::arg("gp_points") = py::none(), py::arg("planner") = MctsParams{},
            py::arg("initial") = "paper", py::arg("field_cache") = 16)
       .def(

@@ -25,7 +25,7 @@ struct AnyFlight {
   [[nodiscard]] virtual std::int64_t steps() const = 0;
   [[nodiscard]] virtual std::string kind(std::size_t i) const = 0;
   virtual std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                          std::uint64_t glider, const MctsParams& planner, int memory,
+                          std::uint64_t glider, const MctsParams& planner, int memory_samples,
                           const py::object& kernel) = 0;
 };
 
@@ -57,7 +57,7 @@ class FlightImpl final : public AnyFlight {
   }
 
   std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                  std::uint64_t glider, const MctsParams& planner, int memory,
+                  std::uint64_t glider, const MctsParams& planner, int memory_samples,
                   const py::object& kernel) override {
     typename D::State s;
     try {
@@ -87,9 +87,9 @@ class FlightImpl final : public AnyFlight {
       index = flight_.add(FullPilotOf<D>(*full_, dynamics_, planner, seed, glider), s);
     } else if (kind == "partial") {
       GpParams gp;
-      gp.memory = memory;
+      gp.memory_samples = memory_samples;
       gp.validate();
-      const PartialKernel table = kernel.is_none() ? default_table(planner, memory)
+      const PartialKernel table = kernel.is_none() ? default_table(planner, memory_samples)
                                                    : kernel_table(kernel);
       index = flight_.add(
           PartialPilotOf<D>(PartialPredictor(table, gp), dynamics_, planner, seed, glider), s);
@@ -107,14 +107,14 @@ class FlightImpl final : public AnyFlight {
       throw py::index_error("Flight: glider " + std::to_string(i) + " of " +
                             std::to_string(flight_.size()));
   }
-  PartialKernel default_table(const MctsParams& planner, int memory) {
-    const auto key = std::make_pair(planner.depth, memory);
+  PartialKernel default_table(const MctsParams& planner, int memory_samples) {
+    const auto key = std::make_pair(planner.depth, memory_samples);
     auto it = tables_.find(key);
     if (it == tables_.end()) {
       py::gil_scoped_release release;
       it = tables_
-               .emplace(key, partial_kernel_table(wind_->params(), dynamics_, planner, memory,
-                                                  params_.sample_interval))
+               .emplace(key, partial_kernel_table(wind_->params(), dynamics_, planner,
+                                                  memory_samples, params_.sample_interval))
                .first;
     }
     return it->second;
@@ -173,16 +173,17 @@ void bind_flight(py::module_& m) {
       .def(
           "add",
           [](PyFlight& f, const std::string& kind, const py::object& start, std::uint64_t seed,
-             std::uint64_t glider, const MctsParams& planner, int memory, const py::object& kernel) {
-            return f.impl->add(kind, start, seed, glider, planner, memory, kernel);
+             std::uint64_t glider, const MctsParams& planner, int memory_samples,
+             const py::object& kernel) {
+            return f.impl->add(kind, start, seed, glider, planner, memory_samples, kernel);
           },
           py::arg("kind"), py::arg("start"), py::arg("seed"), py::arg("glider"), py::kw_only(),
-          py::arg("planner") = MctsParams{}, py::arg("memory") = 40,
+          py::arg("planner") = MctsParams{}, py::arg("memory_samples") = 40,
           py::arg("kernel") = py::none(),
           "Adds a glider: kind 'random', 'full' or 'partial', from state `start`, its policy "
-          "keyed by (seed, glider) as in the study. 'partial' uses a GP of `memory` samples "
-          "over `kernel` (default partial_kernel_table(wind.params, memory, planner)). Returns "
-          "its index. Only before the first run().")
+          "keyed by (seed, glider) as in the study. 'partial' uses a GP of `memory_samples` "
+          "samples over `kernel` (default partial_kernel_table(wind.params, memory_samples, "
+          "planner)). Returns its index. Only before the first run().")
       .def(
           "run",
           [](PyFlight& f, double duration) {

@@ -339,26 +339,27 @@ void bind_kernels(py::module_& m) {
 
   m.def(
       "partial_kernel_table",
-      [](const WindParams& wind, int memory, const MctsParams& planner, double decision_interval,
-         double sample_interval) {
+      [](const WindParams& wind, int memory_samples, const MctsParams& planner,
+         double decision_interval, double sample_interval) {
         BankControlParams timing;
         timing.decision_interval = decision_interval;
         py::gil_scoped_release release;
-        return TabulatedKernel{partial_kernel_table(wind, timing, planner, memory, sample_interval)};
+        return TabulatedKernel{
+            partial_kernel_table(wind, timing, planner, memory_samples, sample_interval)};
       },
-      py::arg("wind"), py::arg("memory"), py::arg("planner") = MctsParams{},
+      py::arg("wind"), py::arg("memory_samples"), py::arg("planner") = MctsParams{},
       py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,
       "The partial-information glider's kernel table (soaring::partial_kernel_table): the "
       "Kolmogorov kernel over the distances and lags its planner meets.");
 
   // ---- GpParams ----
   py::class_<GpParams> gpp(m, "GpParams", "Gaussian-process parameters (no units; docs/gaussian_process.md).");
-  gpp.def_readwrite("memory", &GpParams::memory)
+  gpp.def_readwrite("memory_samples", &GpParams::memory_samples)
       .def_readwrite("nugget", &GpParams::nugget)
       .def_readwrite("refactor_every", &GpParams::refactor_every)
       .def_readwrite("min_pivot", &GpParams::min_pivot)
       .def_readwrite("max_residual", &GpParams::max_residual);
-  bind_params(gpp, {"memory", "nugget", "refactor_every", "min_pivot", "max_residual"},
+  bind_params(gpp, {"memory_samples", "nugget", "refactor_every", "min_pivot", "max_residual"},
               [](const GpParams& p) { p.validate(); });
 
   // ---- GaussianProcess ----

@@ -13,15 +13,15 @@
 //   lattice n seed oversample                         -> values [3, M, M, M]
 //   spectrum n seed                                   -> k, energy, modes
 //   kernel kind n tau_c box                           stdin: (r t)*
-//        kind 0: KolmogorovKernel, 1: LatticeKernel, 2: partial_kernel_table(memory 20)
+//        kind 0: KolmogorovKernel, 1: LatticeKernel, 2: partial_kernel_table(memory_samples 20)
 //        -> values
-//   gp n tau_c memory samples                         stdin: samples x (t x y z wx wy wz),
+//   gp n tau_c memory_samples samples                 stdin: samples x (t x y z wx wy wz),
 //        then queries (t x y z)*  (the partial_kernel_table kernel)
 //        -> mean, variance
 //   step dynamics steps n seed                        stdin: x y z ux uy uz bank [cl]
 //        dynamics 0: Glider, 1: Sailplane; RK4 steps of dt in the FourierWind (seed, n)
 //        -> state (x y z ux uy uz bank cl) after each step
-//   flight dynamics kind n tau_c seed duration gliders playouts depth memory
+//   flight dynamics kind n tau_c seed duration gliders playouts depth memory_samples
 //        kind 0 random, 1 full, 2 partial: the study's gliders 0..gliders-1 of one
 //        field seeded `seed`, each keyed (seed, g) -> track<g> (13 doubles per row)
 
@@ -131,9 +131,10 @@ int kernel(char** argv) {
 int gp(char** argv) {
   const WindParams p = wind_params(static_cast<int>(arg(argv, 2)), arg(argv, 3), 0);
   GpParams params;
-  params.memory = static_cast<int>(arg(argv, 4));
+  params.memory_samples = static_cast<int>(arg(argv, 4));
   const auto samples = static_cast<std::size_t>(arg(argv, 5));
-  PartialPredictor g(partial_kernel_table(p, GliderParams{}, MctsParams{}, params.memory), params);
+  PartialPredictor g(
+      partial_kernel_table(p, GliderParams{}, MctsParams{}, params.memory_samples), params);
   const std::vector<double> in = read_stdin();
   std::size_t i = 0;
   for (std::size_t s = 0; s < samples; ++s, i += 7)
@@ -191,7 +192,7 @@ int flight_with(const D& dynamics, char** argv) {
   planner.playouts = static_cast<int>(arg(argv, 9));
   planner.depth = static_cast<int>(arg(argv, 10));
   GpParams gp;
-  gp.memory = static_cast<int>(arg(argv, 11));
+  gp.memory_samples = static_cast<int>(arg(argv, 11));
   FourierWind wind(p);
   StudyFlightOf<D> flight(wind, dynamics);
   std::optional<FullPredictor> full;
@@ -199,7 +200,7 @@ int flight_with(const D& dynamics, char** argv) {
     full.emplace(wind, full_information_params(dynamics, planner));
     flight.on_decision([&full](const FourierWind& f) { full->update(f); });
   }
-  const PartialKernel table = partial_kernel_table(p, dynamics, planner, gp.memory);
+  const PartialKernel table = partial_kernel_table(p, dynamics, planner, gp.memory_samples);
   for (int g = 0; g < gliders; ++g) {
     const auto gi = static_cast<std::uint64_t>(g);
     const auto start = initial_state(dynamics, wind.box_length(), seed, gi);

@@ -111,13 +111,14 @@ def test_flights_equal_cpp(dynamics, kind):
     """A short flight of each kind (few playouts), bit for bit against the
     same flight written with the C++ API."""
     names = ("random", "full", "partial")
-    n, tau_c, seed, duration, gliders, playouts, depth, memory = 8, 16.0, 21, 5.0, 2, 60, 6, 10
+    n, tau_c, seed, duration, gliders, playouts, depth, memory_samples = 8, 16.0, 21, 5.0, 2, 60, 6, 10
     wp = soaring.WindParams(n=n, tau_c=tau_c, seed=seed)
     d = soaring.Glider() if dynamics == 0 else soaring.Sailplane()
     planner = soaring.MctsParams(playouts=playouts, depth=depth)
     tracks = soaring.fly(wp, kinds=[names[kind]], gliders=gliders, duration=duration, dynamics=d,
-                         planner=planner, memory=memory)[names[kind]]
-    ref = oracle("flight", dynamics, kind, n, tau_c, seed, duration, gliders, playouts, depth, memory)
+                         planner=planner, memory_samples=memory_samples)[names[kind]]
+    ref = oracle("flight", dynamics, kind, n, tau_c, seed, duration, gliders, playouts, depth,
+                 memory_samples)
     assert len(tracks) == gliders
     for g, track in enumerate(tracks):
         assert track.dtype == soaring.FLIGHT_ROW_DTYPE

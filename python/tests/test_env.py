@@ -21,7 +21,8 @@ PLANNER = soaring.MctsParams(playouts=60, depth=6)
 
 
 def small_env(**kw):
-    args = dict(wind=WIND, episode_seconds=5.0, fields=3, planner=PLANNER, memory=10, history=4)
+    args = dict(wind=WIND, episode_seconds=5.0, fields=3, planner=PLANNER, memory_samples=10,
+                history=4)
     args.update(kw)
     return SoaringEnv(**args)
 
@@ -140,13 +141,13 @@ def test_baselines_are_the_study_gliders(kind, sailplane):
     fs = soaring.field_seed(1, field)
     assert info["field_seed"] == fs
     study = soaring.fly(WIND.replace(seed=fs), kinds=[kind], gliders=glider + 1, duration=5.0,
-                        dynamics=dynamics, planner=PLANNER, memory=10)[kind][glider]
+                        dynamics=dynamics, planner=PLANNER, memory_samples=10)[kind][glider]
     assert same_bits(track_values(env.track()), track_values(study))
 
 
 def test_vector_env_equals_single_gliders():
     venv = SoaringVectorEnv(num_gliders=3, wind=WIND, episode_seconds=3.0, fields=2, planner=PLANNER,
-                            memory=10, history=4)
+                            memory_samples=10, history=4)
     assert venv.single_action_space.n == 3 and venv.num_envs == 3
     # The batch's action space: one Discrete(3) per glider, as gymnasium batches it.
     assert np.array_equal(venv.action_space.nvec, [3, 3, 3]) and venv.action_space.shape == (3,)
@@ -191,9 +192,9 @@ def test_configuration_errors():
     with pytest.raises(ValueError, match="episode_seconds"):
         small_env(episode_seconds=1.2)
     with pytest.raises(ValueError, match="gp_points"):
-        small_env(memory=0, gp_points=[[10.0, 0.0, 0.0]])
-    with pytest.raises(ValueError, match="GpParams.memory"):
-        small_env(memory=5000)
+        small_env(memory_samples=0, gp_points=[[10.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match="GpParams.memory_samples"):
+        small_env(memory_samples=5000)
     with pytest.raises(ValueError, match="history"):
         small_env(history=0)
     with pytest.raises(ValueError, match="FlightParams.sample_interval"):
@@ -202,9 +203,9 @@ def test_configuration_errors():
         small_env(fields=0)
     with pytest.raises(ValueError, match="MctsPolicy information"):
         MctsPolicy(small_env(), "clairvoyant")
-    env = small_env(memory=0)
+    env = small_env(memory_samples=0)
     env.reset(seed=1)
-    with pytest.raises(ValueError, match="memory"):
+    with pytest.raises(ValueError, match="memory_samples"):
         MctsPolicy(env, "partial")(None)
     with pytest.raises(RuntimeError, match="reset"):
         small_env().step(0)

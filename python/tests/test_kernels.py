@@ -85,24 +85,24 @@ def gp_data(seed=9, samples=30, queries=12):
     return t, x, w, qt, qx
 
 
-@pytest.mark.parametrize("memory", [8, 50])
-def test_gaussian_process_equals_cpp(memory):
+@pytest.mark.parametrize("memory_samples", [8, 50])
+def test_gaussian_process_equals_cpp(memory_samples):
     """The partial-information glider's GP (the partial_kernel_table kernel):
-    filled (memory 50 > 30 samples) and sliding (memory 8)."""
+    filled (50 samples kept > 30 observed) and sliding (8 kept)."""
     params = soaring.WindParams(n=16, tau_c=32.0)
-    gp = soaring.GaussianProcess(soaring.partial_kernel_table(params, memory),
-                                 soaring.GpParams(memory=memory))
+    gp = soaring.GaussianProcess(soaring.partial_kernel_table(params, memory_samples),
+                                 soaring.GpParams(memory_samples=memory_samples))
     t, x, w, qt, qx = gp_data()
     gp.observe_many(t[:10], x[:10], w[:10])
     for i in range(10, len(t)):
         gp.observe(t[i], x[i], w[i])
     stdin = np.concatenate([np.column_stack([t, x, w]).ravel(), np.column_stack([qt, qx]).ravel()])
-    ref = oracle("gp", 16, 32.0, memory, len(t), stdin=stdin)
+    ref = oracle("gp", 16, 32.0, memory_samples, len(t), stdin=stdin)
     assert same_bits(gp.predict(qt, qx).ravel(), ref["mean"])
     assert same_bits(gp.variance(qt, qx), ref["variance"])
     assert same_bits(gp.predict(qt[3], qx[3]), ref["mean"][9:12])
     assert gp.variance(float(qt[3]), qx[3]) == ref["variance"][3]
-    assert len(gp) == min(memory, len(t))
+    assert len(gp) == min(memory_samples, len(t))
     window = gp.samples()
     assert same_bits(window["t"], t[-len(gp):])
     assert same_bits(window["x"], x[-len(gp):])
@@ -116,9 +116,9 @@ def test_gaussian_process_equals_cpp(memory):
 
 def test_gaussian_process_checks():
     gp = soaring.GaussianProcess(soaring.SquaredExponentialKernel(length=2.0, time=10.0, sigma2=0.01),
-                                 soaring.GpParams(memory=5))
-    with pytest.raises(ValueError, match="GpParams.memory"):
-        soaring.GpParams(memory=0)
+                                 soaring.GpParams(memory_samples=5))
+    with pytest.raises(ValueError, match="GpParams.memory_samples"):
+        soaring.GpParams(memory_samples=0)
     with pytest.raises(ValueError, match="GaussianProcess::observe t"):
         gp.observe(math.nan, [0, 0, 0], [0, 0, 0])
     with pytest.raises(ValueError, match="GaussianProcess::observe w"):

@@ -134,11 +134,12 @@ def test_field_seed_and_gliders_are_the_programs(tmp_path):
     summary = soaring.study.run(out=tmp_path, **TINY)
     gliders = soaring.study.read_gliders(tmp_path)
     planner = soaring.MctsParams(playouts=40, depth=4)
-    memory = int(summary["memory"][summary["kind"] == "partial"][0])
+    memory_samples = int(summary["memory"][summary["kind"] == "partial"][0])
     for tau in (16.0, math.inf):
         for field in (0, 1):
             wind = soaring.WindParams(n=8, tau_c=tau, seed=soaring.field_seed(3, field))
-            tracks = soaring.fly(wind, gliders=2, duration=12.0, planner=planner, memory=memory)
+            tracks = soaring.fly(wind, gliders=2, duration=12.0, planner=planner,
+                                 memory_samples=memory_samples)
             for kind, runs in tracks.items():
                 for g, track in enumerate(runs):
                     row = ((gliders["kind"] == kind) & (gliders["tau_c_s"] == tau) &

@@ -357,7 +357,7 @@ void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& conf
   if (given("--tau-c"))
     config.tau_c = parse_number_list(k.tau_c, "tau-c", true);
   if (given("--memory"))
-    config.memory = parse_number_list(k.memory_s, "memory", false);
+    config.memory_s = parse_number_list(k.memory_s, "memory", false);
   if (given("--kinds"))
     config.kinds = parse_kind_list(k.kinds);
   if (given("--fields"))

@@ -170,7 +170,7 @@ SailplaneParams StudyConfig::sailplane_params() const {
 std::size_t StudyConfig::configuration_count() const {
   std::size_t per_tau = 0;
   for (const std::string& k : kinds)
-    per_tau += find_glider_kind(k).uses_memory ? memory.size() : 1;
+    per_tau += find_glider_kind(k).uses_memory ? memory_s.size() : 1;
   return tau_c.size() * per_tau;
 }
 
@@ -223,18 +223,18 @@ void StudyConfig::validate() const {
     require(!std::isnan(t) && t > 0.0, "tau-c", shortest(t),
             "seconds > 0, or inf / frozen (a frozen field)");
   require(unique(tau_c), "tau-c", list_text(tau_c), "distinct values");
-  require(!memory.empty(), "memory", "an empty list", "a non-empty list of t_m [s] > 0");
-  for (double t : memory) {
+  require(!memory_s.empty(), "memory", "an empty list", "a non-empty list of t_m [s] > 0");
+  for (double t : memory_s) {
     require(std::isfinite(t) && t > 0.0, "memory", shortest(t), "t_m [s] > 0, finite");
     const double m = t / flight.sample_interval;
     require(std::abs(m - std::round(m)) < 1e-9 && std::round(m) >= 1.0 &&
-                std::round(m) <= GpParams::max_memory,
+                std::round(m) <= GpParams::max_memory_samples,
             "memory", shortest(t),
             "t_m [s] with M = t_m / " + shortest(flight.sample_interval) +
                 " s (the sample interval) an integer in [1, " +
-                std::to_string(GpParams::max_memory) + "]");
+                std::to_string(GpParams::max_memory_samples) + "]");
   }
-  require(unique(memory), "memory", list_text(memory), "distinct values");
+  require(unique(memory_s), "memory", list_text(memory_s), "distinct values");
   require(!kinds.empty(), "kinds", "an empty list", kinds_allowed());
   for (const std::string& k : kinds)
     (void)find_glider_kind(k);

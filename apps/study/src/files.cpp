@@ -176,7 +176,7 @@ std::string to_toml(const StudyConfig& c) {
     << "# Rerun or extend it with: study --config config.toml --out <dir>\n"
     << "preset = \"" << c.preset << "\"\n"
     << "tau-c = " << list(c.tau_c, true) << "\n"
-    << "memory = " << list(c.memory, false) << "\n"
+    << "memory = " << list(c.memory_s, false) << "\n"
     << "kinds = [" << detail::study::join(kinds, ", ") << "]\n"
     << "fields = " << c.fields << "\n"
     << "gliders = " << c.gliders << "\n"

@@ -33,7 +33,7 @@ struct RandomKind {
 template <Dynamics D, class K>
 void add_partial_gliders(TaskGliders<D>& task, const K& table) {
   GpParams gp_params;
-  gp_params.memory = task.configuration().memory;
+  gp_params.memory_samples = task.configuration().memory_samples;
   for (int g = 0; g < task.count(); ++g)
     task.add(MctsPilot<GaussianProcess<K>, D>(GaussianProcess<K>(table, gp_params),
                                               task.dynamics(), task.config().planner,
@@ -50,7 +50,7 @@ struct PartialKind {
   static void build(TaskGliders<D>& task) {
     const auto& table = task.template hold<PartialKernel>(partial_kernel_table(
         task.wind_params(), task.dynamics(), task.config().planner,
-        task.configuration().memory, task.config().flight.sample_interval));
+        task.configuration().memory_samples, task.config().flight.sample_interval));
     add_partial_gliders(task, table);
   }
 };
@@ -66,7 +66,7 @@ struct PartialLatticeKind {
     using Table = Tabulated<LatticeKernel>;
     const auto& table = task.template hold<Table>(planning_kernel_table(
         LatticeKernel(task.wind_params()), task.wind_params(), task.dynamics(),
-        task.config().planner, task.configuration().memory,
+        task.config().planner, task.configuration().memory_samples,
         task.config().flight.sample_interval));
     add_partial_gliders(task, table);
   }

@@ -136,7 +136,7 @@ RunProjection project_run(const StudyConfig& config, double calibration_seconds)
       // Every task of this kind (and memory): its gliders, its duration.
       for (const Task& u : all) {
         if (u.configuration.kind != t.configuration.kind ||
-            u.configuration.memory != t.configuration.memory)
+            u.configuration.memory_samples != t.configuration.memory_samples)
           continue;
         p.cpu_seconds += rate * config.gliders * config.duration;
         p.disk_bytes += (series * rows_full / rows_cal + glider_file) *

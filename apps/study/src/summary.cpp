@@ -134,7 +134,7 @@ void write_summary(const StudyConfig& c, const std::vector<ConfigurationSummary>
     CsvWriter w(c.out / "summary.csv", std::string(summary_header));
     for (const ConfigurationSummary& s : summary) {
       const StudyConfiguration& k = s.configuration;
-      w.row(csv_number(k.tau_c), k.kind, csv_number(k.t_m), k.memory, s.gliders,
+      w.row(csv_number(k.tau_c), k.kind, csv_number(k.t_m), k.memory_samples, s.gliders,
             csv_number(s.climb), csv_number(s.climb_se), csv_number(s.efficiency),
             csv_number(s.efficiency_se), csv_number(s.energy_gain), csv_number(s.drag),
             csv_number(s.updraft), csv_number(s.gust), csv_number(s.efficiency_glide),
@@ -147,7 +147,7 @@ void write_summary(const StudyConfig& c, const std::vector<ConfigurationSummary>
   for (std::size_t i = 0; i < all.size() && i < per_task.size(); ++i) {
     const StudyConfiguration& k = all[i].configuration;
     for (const GliderResult& g : per_task[i])
-      w.row(csv_number(k.tau_c), k.kind, csv_number(k.t_m), k.memory, all[i].field,
+      w.row(csv_number(k.tau_c), k.kind, csv_number(k.t_m), k.memory_samples, all[i].field,
             g.glider, csv_number(g.climb), csv_number(g.energy_gain), csv_number(g.drag),
             csv_number(g.updraft), csv_number(g.gust));
   }
@@ -181,7 +181,7 @@ std::string markdown_tables(const StudyConfig& c,
   for (const std::string& k : order) {
     const GliderKind& kind = find_glider_kind(k);
     if (kind.uses_memory)
-      for (double tm : c.memory)
+      for (double tm : c.memory_s)
         cols.push_back({k, tm, kind.column + "t_m = " + detail::study::shortest(tm) + " s"});
     else
       cols.push_back({k, 0.0, kind.column});
@@ -189,7 +189,7 @@ std::string markdown_tables(const StudyConfig& c,
   const auto find = [&](double tau, const Column& col) -> const ConfigurationSummary* {
     for (const ConfigurationSummary& s : summary)
       if (s.configuration.tau_c == tau && s.configuration.kind == col.kind &&
-          (s.configuration.memory == 0 || s.configuration.t_m == col.t_m))
+          (s.configuration.memory_samples == 0 || s.configuration.t_m == col.t_m))
         return &s;
     return nullptr;
   };

@@ -19,7 +19,7 @@ std::string StudyConfiguration::id() const {
   std::string s = std::isinf(tau_c) ? "frozen" : "tau" + detail::study::shortest(tau_c);
   s += "_";
   s += kind;
-  if (memory > 0)
+  if (memory_samples > 0)
     s += "_tm" + detail::study::shortest(t_m);
   return s;
 }
@@ -31,7 +31,7 @@ std::vector<StudyConfiguration> configurations(const StudyConfig& c) {
   for (double tau : c.tau_c)
     for (const std::string& k : c.kinds) {
       if (find_glider_kind(k).uses_memory) {
-        for (double tm : c.memory)
+        for (double tm : c.memory_s)
           out.push_back({tau, k, tm, c.memory_samples(tm)});
       } else {
         out.push_back({tau, k, 0.0, 0});

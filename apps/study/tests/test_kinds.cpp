@@ -82,7 +82,7 @@ StudyConfig tiny() {
   c.planner.playouts = 40;
   c.planner.depth = 4;
   c.tau_c = {16.0};
-  c.memory = {2.0};
+  c.memory_s = {2.0};
   return c;
 }
 

@@ -59,7 +59,7 @@ StudyConfig tiny(const fs::path& out = "unused") {
   c.planner.playouts = 40;
   c.planner.depth = 4;
   c.tau_c = {16.0, WindParams::frozen};
-  c.memory = {2.0, 5.0};
+  c.memory_s = {2.0, 5.0};
   c.out = out;
   return c;
 }
@@ -94,7 +94,7 @@ TEST_CASE(
   CHECK(p.sigma == 1.0);  // per component; the printed 0.5 m/s is --sigma 0.5
   CHECK(p.tau_c.size() == 5);
   CHECK(std::isinf(p.tau_c.back()));
-  CHECK(p.memory == std::vector<double>{2, 5, 10, 15, 20, 25});
+  CHECK(p.memory_s == std::vector<double>{2, 5, 10, 15, 20, 25});
   CHECK(p.fields == 10);
   CHECK(p.gliders == 20);
   CHECK(p.duration == 500.0);
@@ -170,10 +170,11 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
          c.tau_c = {16.0, 16.0};
        },
        "tau-c"},
-      {"empty memory", [](StudyConfig& c) { c.memory.clear(); }, "memory"},
-      {"memory 0", [](StudyConfig& c) { c.memory = {0.0}; }, "memory"},
-      {"memory not a whole number of samples", [](StudyConfig& c) { c.memory = {0.75}; }, "memory"},
-      {"memory too long", [](StudyConfig& c) { c.memory = {5000.0}; }, "memory"},
+      {"empty memory", [](StudyConfig& c) { c.memory_s.clear(); }, "memory"},
+      {"memory 0", [](StudyConfig& c) { c.memory_s = {0.0}; }, "memory"},
+      {"memory not a whole number of samples", [](StudyConfig& c) { c.memory_s = {0.75}; },
+       "memory"},
+      {"memory too long", [](StudyConfig& c) { c.memory_s = {5000.0}; }, "memory"},
       {"empty kinds", [](StudyConfig& c) { c.kinds.clear(); }, "kinds"},
       {"kinds twice",
        [](StudyConfig& c) {
@@ -246,7 +247,7 @@ TEST_CASE(
   const std::vector<std::string> inf_memory{"inf"};
   // "inf" is a number to strtod; as a memory it is caught by validate().
   StudyConfig c = tiny();
-  c.memory = parse_number_list(inf_memory, "memory", false);
+  c.memory_s = parse_number_list(inf_memory, "memory", false);
   CHECK(rejected_key(c) == "memory");
 
   const std::vector<std::string> kinds{"random,partial", "full"};
@@ -260,7 +261,7 @@ TEST_CASE(
 TEST_CASE("study tasks: fixed order, stable ids, memory M = t_m / 0.5 s") {
   StudyConfig c = tiny();
   c.tau_c = {64.0, WindParams::frozen};
-  c.memory = {2.0, 10.0};
+  c.memory_s = {2.0, 10.0};
   c.kinds = {"random", "partial", "full"};
   c.fields = 2;
   const auto confs = configurations(c);
@@ -281,11 +282,11 @@ TEST_CASE("study tasks: fixed order, stable ids, memory M = t_m / 0.5 s") {
     ids.insert(all[i].id());
   }
   CHECK(ids.size() == all.size());
-  CHECK(all[2].configuration.memory == 4);
-  CHECK(all[4].configuration.memory == 20);
+  CHECK(all[2].configuration.memory_samples == 4);
+  CHECK(all[4].configuration.memory_samples == 20);
   CHECK(all[4].configuration.t_m == 10.0);
-  CHECK(all[0].configuration.memory == 0);
-  CHECK(all[6].configuration.memory == 0);
+  CHECK(all[0].configuration.memory_samples == 0);
+  CHECK(all[6].configuration.memory_samples == 0);
   StudyConfiguration odd{12.5, "partial", 2.5, 5};
   CHECK(odd.id() == "tau12.5_partial_tm2.5");
   // The same sweep enumerates the same tasks (ids are file names of a resume).
@@ -679,7 +680,7 @@ TEST_CASE("study run_task: results do not depend on the thread count") {
   std::vector<Task> pick;
   for (const Task& t : all)
     if (t.field == 0 && t.configuration.tau_c == 16.0 &&
-        (t.configuration.kind == "full" || t.configuration.memory == 10))
+        (t.configuration.kind == "full" || t.configuration.memory_samples == 10))
       pick.push_back(t);
   REQUIRE(pick.size() == 2);
 #if defined(_OPENMP)
@@ -926,7 +927,7 @@ TEST_CASE("study field-update: exact by default, recorded only when not; it move
 TEST_CASE("study planner-seed: other planner noise over the same fields and starts") {
   StudyConfig c = tiny();
   c.kinds = {"random", "partial", "full"};
-  c.memory = {2.0};
+  c.memory_s = {2.0};
   // Deeper than tiny()'s 4: with 40 playouts a depth-4 tree is nearly all
   // stored nodes (39 of them fill three levels), so its few random moves rarely
   // change a decision; at depth 8 the completions carry most of each score.
@@ -1081,7 +1082,7 @@ TEST_CASE("study projection: CPU time from a calibration flight, disk from its f
   TempDir tmp;
   StudyConfig c = tiny(tmp.path / "never");
   c.kinds = {"random", "partial"};
-  c.memory = {2.0};
+  c.memory_s = {2.0};
   const RunProjection p = project_run(c, 2.0);
   // 2 tau_c x 2 configurations x 2 fields.
   CHECK(p.tasks == 8);
@@ -1109,7 +1110,7 @@ TEST_CASE("study series = false: no time series, the same results, resumable") {
   TempDir tmp;
   StudyConfig a = tiny(tmp.path / "with_series");
   a.kinds = {"random", "partial"};
-  a.memory = {2.0};
+  a.memory_s = {2.0};
   StudyConfig b = a;
   b.out = tmp.path / "without";
   b.series = false;

@@ -54,37 +54,37 @@ using StudyFlight = StudyFlightOf<Glider>;
 template <class K>
 Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind,
                                    const BankControlParams& glider, const MctsParams& planner,
-                                   int memory, double sample_interval = 0.5) {
+                                   int memory_samples, double sample_interval = 0.5) {
   const Scales& sc = wind.scales;
   const double r_max = sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0;
-  const double t_max = sc.time_to_nd(memory * sample_interval +
+  const double t_max = sc.time_to_nd(memory_samples * sample_interval +
                                      (planner.depth + 1) * glider.decision_interval);
   return Tabulated<K>(std::move(kernel), r_max, t_max);
 }
 // The same for a model's own decision interval.
 template <class K, Dynamics D>
 Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind, const D& dynamics,
-                                   const MctsParams& planner, int memory,
+                                   const MctsParams& planner, int memory_samples,
                                    double sample_interval = 0.5) {
   BankControlParams timing;
   timing.decision_interval = dynamics.decision_interval();
-  return planning_kernel_table(std::move(kernel), wind, timing, planner, memory,
+  return planning_kernel_table(std::move(kernel), wind, timing, planner, memory_samples,
                                sample_interval);
 }
 
 // The paper's kernel, tabulated for planning (planning_kernel_table).
 inline PartialKernel partial_kernel_table(const WindParams& wind, const BankControlParams& glider,
-                                          const MctsParams& planner, int memory,
+                                          const MctsParams& planner, int memory_samples,
                                           double sample_interval = 0.5) {
-  return planning_kernel_table(KolmogorovKernel(wind), wind, glider, planner, memory,
+  return planning_kernel_table(KolmogorovKernel(wind), wind, glider, planner, memory_samples,
                                sample_interval);
 }
 // The same for a model's own decision interval.
 template <Dynamics D>
 PartialKernel partial_kernel_table(const WindParams& wind, const D& dynamics,
-                                   const MctsParams& planner, int memory,
+                                   const MctsParams& planner, int memory_samples,
                                    double sample_interval = 0.5) {
-  return planning_kernel_table(KolmogorovKernel(wind), wind, dynamics, planner, memory,
+  return planning_kernel_table(KolmogorovKernel(wind), wind, dynamics, planner, memory_samples,
                                sample_interval);
 }
 

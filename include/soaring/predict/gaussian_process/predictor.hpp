@@ -34,7 +34,7 @@
 // state, so any number of threads may call predict()/variance() at once
 // (while no thread calls observe()); the kernel's operator() must be safe to
 // call concurrently too (it is const). Scratch lives in fixed-size stack
-// buffers (the memory is capped at GpParams::max_memory), so predictions
+// buffers (the window is capped at GpParams::max_memory_samples), so predictions
 // allocate nothing. observe() allocates nothing once the window is full, for
 // M <= 128 (checked with EIGEN_RUNTIME_NO_MALLOC); above that Eigen's blocked
 // LLT allocates its workspace during the (rare) refactorisations, and the
@@ -64,13 +64,13 @@ namespace soaring {
 // Runtime parameters of GaussianProcess (non-dimensional; docs/gaussian_process.md).
 struct GpParams {
   // Largest window the predictor accepts: bounds the stack scratch of
-  // variance() (8 * max_memory bytes) and the 3 M^2 doubles of storage
+  // variance() (8 * max_memory_samples bytes) and the 3 M^2 doubles of storage
   // (A, A^{-1}, factorisation scratch: 400 MB at M = 4096).
-  static constexpr int max_memory = 4096;
+  static constexpr int max_memory_samples = 4096;
 
   // M: samples kept (memory t_m = M * sample interval; the study uses
   // M in {4, 10, 20, 30, 40, 50} with 0.5 s sampling). 1 <= M <= 4096.
-  int memory = 50;
+  int memory_samples = 50;
   // Added to the diagonal of A, relative to K(0,0) = 1. The sensors are exact
   // in the model, so this is a regulariser, not measurement noise: it keeps A
   // positive definite when samples nearly repeat (a slow glider, a circling
@@ -103,8 +103,9 @@ struct GpParams {
   double max_residual = 1e-9;
 
   void validate() const {
-    detail::require(memory >= 1 && memory <= max_memory, "GpParams.memory", memory,
-                    "an integer in [1, " + detail::to_text(max_memory) + "]");
+    detail::require(memory_samples >= 1 && memory_samples <= max_memory_samples,
+                    "GpParams.memory_samples", memory_samples,
+                    "an integer in [1, " + detail::to_text(max_memory_samples) + "]");
     detail::require(std::isfinite(nugget) && nugget > 0.0 && nugget <= 1.0, "GpParams.nugget",
                     nugget, "a number in (0, 1] (relative to K(0,0) = 1)");
     detail::require(refactor_every >= 1, "GpParams.refactor_every", refactor_every,
@@ -146,7 +147,7 @@ class GaussianProcess {
     // meaning of the nugget do (a normalised kernel: K(0,0) = 1).
     detail::require(std::abs(k00_ - 1.0) <= 1e-6, "GaussianProcess kernel(0, 0)", k00_,
                     "1 within 1e-6 (a normalised correlation)");
-    const auto mm = static_cast<std::size_t>(params_.memory);
+    const auto mm = static_cast<std::size_t>(params_.memory_samples);
     t_.assign(mm, 0.0);
     px_.assign(mm, 0.0);
     py_.assign(mm, 0.0);
@@ -159,7 +160,7 @@ class GaussianProcess {
     }
     for (auto& r : res_)
       r.assign(mm, 0.0);
-    window_ = SlidingInverse(params_.memory, k00_ + params_.nugget,
+    window_ = SlidingInverse(params_.memory_samples, k00_ + params_.nugget,
                              {params_.refactor_every, params_.min_pivot, params_.max_residual});
   }
 
@@ -223,7 +224,7 @@ class GaussianProcess {
     if (n == 0)
       return sigma2_ * k00_;
     // k* in a stack buffer (32 KB at most).
-    std::array<double, GpParams::max_memory> kbuf;
+    std::array<double, GpParams::max_memory_samples> kbuf;
     kernel_vector(t, x, std::span<double>(kbuf.data(), static_cast<std::size_t>(n)));
     return variance_from(kbuf.data());
   }
@@ -281,7 +282,7 @@ class GaussianProcess {
 
   // Samples held (n) and the window length M.
   [[nodiscard]] int size() const noexcept { return window_.size(); }
-  [[nodiscard]] int capacity() const noexcept { return params_.memory; }
+  [[nodiscard]] int capacity() const noexcept { return params_.memory_samples; }
   [[nodiscard]] bool empty() const noexcept { return window_.size() == 0; }
   // Sample in slot i < size(): row/column i of inverse(). Slots are filled in
   // order, then reused oldest first; oldest_slot() is the next one replaced.

@@ -109,7 +109,7 @@ class GaussianProcess<K>::TimeSlice {
     assert(valid() && "GaussianProcess::TimeSlice used after observe()/clear()/refactor()");
     if (n_ == 0)
       return gp_ ? gp_->prior_variance() : 0.0;
-    std::array<double, GpParams::max_memory> kbuf;
+    std::array<double, GpParams::max_memory_samples> kbuf;
     kernel_vector(x, std::span<double>(kbuf.data(), static_cast<std::size_t>(n_)));
     return gp_->variance_from(kbuf.data());
   }

@@ -55,7 +55,7 @@ struct StudyConfig {
   // Keys (command-line flag --<key>, config-file key <key>).
   std::string preset = "paper";
   std::vector<double> tau_c{16.0, 32.0, 64.0, 128.0, WindParams::frozen};  // tau-c [s]
-  std::vector<double> memory{2.0, 5.0, 10.0, 15.0, 20.0, 25.0};            // t_m [s]
+  std::vector<double> memory_s{2.0, 5.0, 10.0, 15.0, 20.0, 25.0};          // memory: t_m [s]
   // Registered glider kinds (soaring/study/kinds.hpp), in table order.
   std::vector<std::string> kinds{"random", "partial", "full"};
   int fields = 10;          // independent wind fields per configuration

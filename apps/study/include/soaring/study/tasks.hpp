@@ -25,10 +25,10 @@ namespace soaring::study {
 
 // One configuration of the study: a column entry of its tables.
 struct StudyConfiguration {
-  double tau_c = 0.0;  // s (infinity: frozen)
-  std::string kind;    // a registered glider kind
-  double t_m = 0.0;    // s, 0 for a kind without memory
-  int memory = 0;      // M samples, 0 for a kind without memory
+  double tau_c = 0.0;      // s (infinity: frozen)
+  std::string kind;        // a registered glider kind
+  double t_m = 0.0;        // s, 0 for a kind without memory
+  int memory_samples = 0;  // M, 0 for a kind without memory
   // "tau64_partial_tm10", "frozen_random".
   [[nodiscard]] std::string id() const;
   friend bool operator==(const StudyConfiguration&, const StudyConfiguration&) = default;
