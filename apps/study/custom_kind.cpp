@@ -10,6 +10,7 @@
 
 #include <soaring/soaring.hpp>
 #include <soaring/study/cli.hpp>
+#include <soaring/study/kinds.hpp>
 
 namespace {
 
@@ -32,7 +33,7 @@ struct SquaredExponentialPartial {
     kernel.sigma2 = std::pow(sc.velocity_to_nd(wind.sigma), 2);
     kernel.validate();
     GpParams gp_params;
-    gp_params.memory = task.configuration().memory;
+    gp_params.memory_samples = task.configuration().memory_samples;
     using Gp = GaussianProcess<SquaredExponentialKernel>;
     for (int g = 0; g < task.count(); ++g)
       task.add_mcts(Gp(kernel, gp_params));

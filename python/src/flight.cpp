@@ -2,8 +2,8 @@
 // (docs/flight.md): soaring::StudyFlightOf<Glider> or <Sailplane>, with the
 // random, full-information and partial-information pilots.
 
-#include "common.hpp"
-#include "flight_rows.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <map>
 #include <type_traits>
@@ -11,38 +11,6 @@
 #include <utility>
 
 namespace soaring::python {
-
-py::array_t<FlightRow> rows_array(std::span<const FlightRow> rows) {
-  py::array_t<FlightRow> out(static_cast<py::ssize_t>(rows.size()));
-  if (!rows.empty()) std::memcpy(out.mutable_data(), rows.data(), rows.size() * sizeof(FlightRow));
-  return out;
-}
-
-py::dict rows_dict(std::span<const FlightRow> rows) {
-  static const char* names[] = {"t",      "x",    "y",       "z",    "bank", "energy", "drag",
-                                "updraft", "gust", "wx",      "wy",   "wz",   "lift"};
-  constexpr std::size_t fields = sizeof(names) / sizeof(names[0]);
-  static_assert(sizeof(FlightRow) == fields * sizeof(double), "FlightRow: doubles only");
-  std::vector<py::array_t<double>> cols;
-  for (std::size_t f = 0; f < fields; ++f)
-    cols.emplace_back(static_cast<py::ssize_t>(rows.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    double v[fields];
-    std::memcpy(v, &rows[i], sizeof(FlightRow));
-    for (std::size_t f = 0; f < fields; ++f) cols[f].mutable_data()[i] = v[f];
-  }
-  py::dict d;
-  for (std::size_t f = 0; f < fields; ++f) d[names[f]] = cols[f];
-  return d;
-}
-
-py::dict budget_dict(const EnergyBudget& b) {
-  py::dict d;
-  d["drag"] = b.drag;
-  d["updraft"] = b.updraft;
-  d["gust"] = b.gust;
-  return d;
-}
 
 namespace {
 
@@ -57,7 +25,7 @@ struct AnyFlight {
   [[nodiscard]] virtual std::int64_t steps() const = 0;
   [[nodiscard]] virtual std::string kind(std::size_t i) const = 0;
   virtual std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                          std::uint64_t glider, const MctsParams& planner, int memory,
+                          std::uint64_t glider, const MctsParams& planner, int memory_samples,
                           const py::object& kernel) = 0;
 };
 
@@ -89,7 +57,7 @@ class FlightImpl final : public AnyFlight {
   }
 
   std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                  std::uint64_t glider, const MctsParams& planner, int memory,
+                  std::uint64_t glider, const MctsParams& planner, int memory_samples,
                   const py::object& kernel) override {
     typename D::State s;
     try {
@@ -119,9 +87,9 @@ class FlightImpl final : public AnyFlight {
       index = flight_.add(FullPilotOf<D>(*full_, dynamics_, planner, seed, glider), s);
     } else if (kind == "partial") {
       GpParams gp;
-      gp.memory = memory;
+      gp.memory_samples = memory_samples;
       gp.validate();
-      const PartialKernel table = kernel.is_none() ? default_table(planner, memory)
+      const PartialKernel table = kernel.is_none() ? default_table(planner, memory_samples)
                                                    : kernel_table(kernel);
       index = flight_.add(
           PartialPilotOf<D>(PartialPredictor(table, gp), dynamics_, planner, seed, glider), s);
@@ -139,14 +107,14 @@ class FlightImpl final : public AnyFlight {
       throw py::index_error("Flight: glider " + std::to_string(i) + " of " +
                             std::to_string(flight_.size()));
   }
-  PartialKernel default_table(const MctsParams& planner, int memory) {
-    const auto key = std::make_pair(planner.depth, memory);
+  PartialKernel default_table(const MctsParams& planner, int memory_samples) {
+    const auto key = std::make_pair(planner.depth, memory_samples);
     auto it = tables_.find(key);
     if (it == tables_.end()) {
       py::gil_scoped_release release;
       it = tables_
-               .emplace(key, partial_kernel_table(wind_->params(), dynamics_, planner, memory,
-                                                  params_.sample_interval))
+               .emplace(key, partial_kernel_table(wind_->params(), dynamics_, planner,
+                                                  memory_samples, params_.sample_interval))
                .first;
     }
     return it->second;
@@ -176,7 +144,7 @@ struct PyFlight {
 
 }  // namespace
 
-void register_flight(py::module_& m) {
+void bind_flight(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(FlightRow, t, x, y, z, bank, energy, drag, updraft, gust, wx, wy, wz, lift);
   m.attr("FLIGHT_ROW_DTYPE") = py::dtype::of<FlightRow>();
 
@@ -205,16 +173,17 @@ void register_flight(py::module_& m) {
       .def(
           "add",
           [](PyFlight& f, const std::string& kind, const py::object& start, std::uint64_t seed,
-             std::uint64_t glider, const MctsParams& planner, int memory, const py::object& kernel) {
-            return f.impl->add(kind, start, seed, glider, planner, memory, kernel);
+             std::uint64_t glider, const MctsParams& planner, int memory_samples,
+             const py::object& kernel) {
+            return f.impl->add(kind, start, seed, glider, planner, memory_samples, kernel);
           },
           py::arg("kind"), py::arg("start"), py::arg("seed"), py::arg("glider"), py::kw_only(),
-          py::arg("planner") = MctsParams{}, py::arg("memory") = 40,
+          py::arg("planner") = MctsParams{}, py::arg("memory_samples") = 40,
           py::arg("kernel") = py::none(),
           "Adds a glider: kind 'random', 'full' or 'partial', from state `start`, its policy "
-          "keyed by (seed, glider) as in the study. 'partial' uses a GP of `memory` samples "
-          "over `kernel` (default partial_kernel_table(wind.params, memory, planner)). Returns "
-          "its index. Only before the first run().")
+          "keyed by (seed, glider) as in the study. 'partial' uses a GP of `memory_samples` "
+          "samples over `kernel` (default partial_kernel_table(wind.params, memory_samples, "
+          "planner)). Returns its index. Only before the first run().")
       .def(
           "run",
           [](PyFlight& f, double duration) {

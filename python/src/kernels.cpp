@@ -1,7 +1,8 @@
 // Covariance kernels and the Gaussian-process predictor (docs/kernels.md,
 // docs/gaussian_process.md). Non-dimensional arguments, as in C++.
 
-#include "common.hpp"
+#include "helpers.hpp"
+#include "bindings.hpp"
 
 #include <memory>
 #include <variant>
@@ -204,7 +205,7 @@ Query query(const py::handle& t, const py::handle& x, const std::string& name) {
 
 }  // namespace
 
-void register_kernels(py::module_& m) {
+void bind_kernels(py::module_& m) {
   // ---- KolmogorovKernel ----
   py::class_<KolmogorovKernel> kol(m, "KolmogorovKernel",
                                    "The paper's continuum kernel (docs/kernels.md#kolmogorovkernel-soaringkernelkolmogorovhpp); "
@@ -338,26 +339,27 @@ void register_kernels(py::module_& m) {
 
   m.def(
       "partial_kernel_table",
-      [](const WindParams& wind, int memory, const MctsParams& planner, double decision_interval,
-         double sample_interval) {
+      [](const WindParams& wind, int memory_samples, const MctsParams& planner,
+         double decision_interval, double sample_interval) {
         BankControlParams timing;
         timing.decision_interval = decision_interval;
         py::gil_scoped_release release;
-        return TabulatedKernel{partial_kernel_table(wind, timing, planner, memory, sample_interval)};
+        return TabulatedKernel{
+            partial_kernel_table(wind, timing, planner, memory_samples, sample_interval)};
       },
-      py::arg("wind"), py::arg("memory"), py::arg("planner") = MctsParams{},
+      py::arg("wind"), py::arg("memory_samples"), py::arg("planner") = MctsParams{},
       py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,
       "The partial-information glider's kernel table (soaring::partial_kernel_table): the "
       "Kolmogorov kernel over the distances and lags its planner meets.");
 
   // ---- GpParams ----
   py::class_<GpParams> gpp(m, "GpParams", "Gaussian-process parameters (no units; docs/gaussian_process.md).");
-  gpp.def_readwrite("memory", &GpParams::memory)
+  gpp.def_readwrite("memory_samples", &GpParams::memory_samples)
       .def_readwrite("nugget", &GpParams::nugget)
       .def_readwrite("refactor_every", &GpParams::refactor_every)
       .def_readwrite("min_pivot", &GpParams::min_pivot)
       .def_readwrite("max_residual", &GpParams::max_residual);
-  bind_params(gpp, {"memory", "nugget", "refactor_every", "min_pivot", "max_residual"},
+  bind_params(gpp, {"memory_samples", "nugget", "refactor_every", "min_pivot", "max_residual"},
               [](const GpParams& p) { p.validate(); });
 
   // ---- GaussianProcess ----

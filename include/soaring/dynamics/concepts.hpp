@@ -80,7 +80,7 @@
 
 namespace soaring {
 
-// Initial states of a flight (docs/flight.md#initial-states). paper: bank 0,
+// Initial states of a flight (docs/flight.md#initial-states-initial_state). paper: bank 0,
 // horizontal ground velocity at the model's cruise speed with the given
 // heading. reference (the authors' code): the steady straight glide in still
 // air, the bank drawn uniformly over its levels.
