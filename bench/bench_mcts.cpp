@@ -15,6 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Atomic result files (soaring/sim/csv.hpp): a file is complete or absent.
+// Atomic result files (soaring/io/csv.hpp): a file is complete or absent.
 
 #include <doctest/doctest.h>
 
@@ -16,7 +16,7 @@
 #define SOARING_TEST_HAVE_RLIMIT 1
 #endif
 
-#include "soaring/sim/csv.hpp"
+#include "soaring/io/csv.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

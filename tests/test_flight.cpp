@@ -14,7 +14,7 @@
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
 #include "soaring/sim/flight.hpp"
-#include "soaring/sim/gliders.hpp"
+#include "soaring/presets/gliders.hpp"
 #include "soaring/sim/statistics.hpp"
 #include "soaring/wind/fourier_wind.hpp"
 #include "soaring/wind/thermal.hpp"
@@ -145,7 +145,7 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     mp.playouts = 300;
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
     mp.batch = fast || variant == 3 ? 8 : 1;
-    FullPredictor full(wind, full_information_params(glider, mp));
+    FullPredictor full(wind, full_information_params(planning_horizon(mp, glider.decision_interval())));
     using Partial = PlannerPilot<Mcts<Gp, Glider, Tree, Seg>>;
     using Full = PlannerPilot<Mcts<FullPredictor, Glider, Tree, Seg>, SharedPredictor>;
     Flight<FourierWind, Glider, Partial, RandomPilot<Glider>, Full> flight(wind, glider);

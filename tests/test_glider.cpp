@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <soaring/dynamics/glider.hpp>
+#include <soaring/presets/gliders.hpp>
 
 #include <array>
 #include <cmath>
@@ -223,7 +224,7 @@ TEST_CASE("bad glider parameters and states throw soaring::invalid_argument") {
   p = {};
   p.drag_coefficient = -1.0;
   expect(p, "GliderParams.drag_coefficient");
-  CHECK(GliderParams::reference().steps_per_decision() == 20);
+  CHECK(reference_glider_params().steps_per_decision() == 20);
   CHECK(GliderParams{}.steps_per_decision() == 10);
   CHECK(GliderParams{}.bank_levels() == 9);
 

@@ -22,7 +22,7 @@
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
-#include <soaring/sim/csv.hpp>
+#include <soaring/io/csv.hpp>
 
 #include <array>
 #include <cmath>

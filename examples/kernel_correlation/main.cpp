@@ -21,7 +21,7 @@
 // standard error over fields.
 
 #include <CLI/CLI.hpp>
-#include <soaring/sim/csv.hpp>
+#include <soaring/io/csv.hpp>
 #include <soaring/soaring.hpp>
 
 #include <algorithm>

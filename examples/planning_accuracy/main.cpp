@@ -25,6 +25,7 @@
 //                     [--map true] [--batch 8] [--grid 0] [--predictors both] [--seed 1]
 
 #include <CLI/CLI.hpp>
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <algorithm>
@@ -177,7 +178,8 @@ int main(int argc, char** argv) {
       wp.seed = seed;
       wp.tau_c = tau;
       FourierWind wind(wp);
-      const PartialKernel table = partial_kernel_table(wp, glider.params(), coarse, memory_samples);
+      const PartialKernel table = partial_kernel_table(
+          wp, planning_horizon(coarse, glider.decision_interval()), memory_samples);
       Flight<FourierWind, Glider, SamplingRandomPilot> flight(wind, glider);
       for (int i = 0; i < situations; ++i) {
         const auto id = static_cast<std::uint64_t>(i);
@@ -186,7 +188,8 @@ int main(int argc, char** argv) {
             initial_state(glider, wind.box_length(), seed, id));
       }
       flight.run(25.0);  // the next instant (25 s) samples, then the pilots would decide
-      FullPredictor full(wind, full_information_params(glider.params(), coarse));
+      FullPredictor full(wind,
+                         full_information_params(planning_horizon(coarse, glider.decision_interval())));
       for (int which = 0; which < 2; ++which) {
         if ((which == 0 && predictors == "full") || (which == 1 && predictors == "gp")) continue;
         Cell cell;

@@ -23,6 +23,7 @@
 // Plot: examples/plots/polar.py polar.csv docs/figures/polar.png
 
 #include <CLI/CLI.hpp>
+#include <soaring/io/csv.hpp>
 #include <soaring/soaring.hpp>
 
 #include <algorithm>

@@ -18,6 +18,8 @@
 //              [--sailplane-k 0.0165] [--wing-loading 35]
 
 #include <CLI/CLI.hpp>
+#include <soaring/io/csv.hpp>
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <cstdio>
@@ -54,8 +56,9 @@ void fly(const D& dynamics, const Options& o) {
   gp_params.validate();
   o.planner.validate();
 
-  FullPredictor full(wind, full_information_params(dynamics, o.planner));
-  const PartialKernel table = partial_kernel_table(o.wind, dynamics, o.planner, o.memory_samples);
+  const double horizon = planning_horizon(o.planner, dynamics.decision_interval());  // s
+  FullPredictor full(wind, full_information_params(horizon));
+  const PartialKernel table = partial_kernel_table(o.wind, horizon, o.memory_samples);
   StudyFlightOf<D> flight(wind, dynamics);
   flight.on_decision([&](const FourierWind& f) { full.update(f); });
   std::vector<std::string> kind;

@@ -12,6 +12,8 @@
 //                 at the decision at --tree-at; value as an energy height)
 
 #include <CLI/CLI.hpp>
+#include <soaring/io/csv.hpp>
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <cstdio>
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
     planner.validate();
     FourierWind wind(wind_params);
     const PartialKernel table =
-        partial_kernel_table(wind_params, glider.params(), planner, memory_samples);
+        partial_kernel_table(wind_params, planning_horizon(planner, glider.decision_interval()),
+                             memory_samples);
     Flight<FourierWind, Glider, PartialPilot> flight(wind, glider);
     flight.add(
         PartialPilot(PartialPredictor(table, gp_params), glider, planner, wind_params.seed, 0),

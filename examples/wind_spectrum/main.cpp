@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <soaring/soaring.hpp>
-#include <soaring/sim/csv.hpp>
+#include <soaring/io/csv.hpp>
 
 #include <chrono>
 #include <cmath>

@@ -1,6 +1,9 @@
 #pragma once
 // soaring: gliders harvesting energy from transient turbulence.
-// Umbrella header: includes every public component.
+// Umbrella header: the numerical components (units, wind fields, kernels,
+// predictors, dynamics, planners, flights). Not included here, for the
+// programs built on them: soaring/io/csv.hpp (result files) and
+// soaring/presets/ (the study's presets and composed gliders).
 
 #include "soaring/core/arithmetic.hpp"
 #include "soaring/core/errors.hpp"
@@ -21,9 +24,7 @@
 #include "soaring/predict/known_wind.hpp"
 #include "soaring/predict/no_information.hpp"
 #include "soaring/predict/planning.hpp"
-#include "soaring/sim/csv.hpp"
 #include "soaring/sim/flight.hpp"
-#include "soaring/sim/gliders.hpp"
 #include "soaring/sim/pilots.hpp"
 #include "soaring/sim/statistics.hpp"
 #include "soaring/wind/concepts.hpp"

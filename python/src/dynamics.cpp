@@ -168,7 +168,7 @@ void bind_dynamics(py::module_& m) {
               {"lift_coefficient", "drag_coefficient", "bank_step_deg", "bank_limit_deg",
                "decision_interval", "dt", "scales"},
               [](const GliderParams& p) { p.validate(); });
-  gp.def_static("paper", &GliderParams::paper).def_static("reference", &GliderParams::reference);
+  gp.def_static("paper", &paper_glider_params).def_static("reference", &reference_glider_params);
 
   // ---- SailplaneParams ----
   py::class_<SailplaneParams> sp(m, "SailplaneParams",
@@ -317,7 +317,7 @@ void bind_dynamics(py::module_& m) {
               {"depth", "playouts", "exploration", "choice", "reuse_subtree", "segment_steps",
                "batch"},
               [](const MctsParams& p) { p.validate(); });
-  mp.def_static("paper", &MctsParams::paper).def_static("reference", &MctsParams::reference);
+  mp.def_static("paper", &paper_mcts_params).def_static("reference", &reference_mcts_params);
 
   // ---- FlightParams ----
   py::class_<FlightParams> fp(m, "FlightParams",

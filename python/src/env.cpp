@@ -147,8 +147,9 @@ class EnvCore final : public AnyEnv {
     ids_ = gliders;
     wind_ = std::make_unique<FourierWind>(initial_field(field_seed));
     if (config_.memory_samples > 0 && !table_)
-      table_.emplace(partial_kernel_table(config_.wind, dynamics_, config_.planner,
-                                          config_.memory_samples, config_.flight.sample_interval));
+      table_.emplace(partial_kernel_table(
+          config_.wind, planning_horizon(config_.planner, dynamics_.decision_interval()),
+          config_.memory_samples, config_.flight.sample_interval));
     flight_ = std::make_unique<EnvFlight>(*wind_, dynamics_, config_.flight);
     GpParams gp;
     gp.memory_samples = std::max(1, config_.memory_samples);
@@ -227,7 +228,8 @@ class EnvCore final : public AnyEnv {
     if (kind == "full") {
       if (!full_)
         full_ = std::make_unique<FullPredictor>(*wind_,
-                                                full_information_params(dynamics_, config_.planner));
+                                                full_information_params(planning_horizon(
+                                                    config_.planner, dynamics_.decision_interval())));
       if (full_step_ != flight_->steps()) {
         full_->update(*wind_);
         full_step_ = flight_->steps();

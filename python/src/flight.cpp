@@ -73,7 +73,8 @@ class FlightImpl final : public AnyFlight {
       index = flight_.add(RandomPilot<D>(dynamics_, seed, glider), s);
     } else if (kind == "full") {
       if (!full_) {
-        full_ = std::make_unique<FullPredictor>(*wind_, full_information_params(dynamics_, planner));
+        full_ = std::make_unique<FullPredictor>(
+            *wind_, full_information_params(planning_horizon(planner, dynamics_.decision_interval())));
         full_depth_ = planner.depth;
         FullPredictor* full = full_.get();
         flight_.on_decision([full](const FourierWind& f) { full->update(f); });
@@ -113,8 +114,10 @@ class FlightImpl final : public AnyFlight {
     if (it == tables_.end()) {
       py::gil_scoped_release release;
       it = tables_
-               .emplace(key, partial_kernel_table(wind_->params(), dynamics_, planner,
-                                                  memory_samples, params_.sample_interval))
+               .emplace(key, partial_kernel_table(
+                                 wind_->params(),
+                                 planning_horizon(planner, dynamics_.decision_interval()),
+                                 memory_samples, params_.sample_interval))
                .first;
     }
     return it->second;

@@ -10,6 +10,7 @@
 // pybind11's): the GP header suppresses GCC's false AVX-512 warnings only
 // when it is the first to include Eigen (docs/gaussian_process.md).
 
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <pybind11/numpy.h>

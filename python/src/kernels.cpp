@@ -345,7 +345,8 @@ void bind_kernels(py::module_& m) {
         timing.decision_interval = decision_interval;
         py::gil_scoped_release release;
         return TabulatedKernel{
-            partial_kernel_table(wind, timing, planner, memory_samples, sample_interval)};
+            partial_kernel_table(wind, planning_horizon(planner, timing.decision_interval),
+                                 memory_samples, sample_interval)};
       },
       py::arg("wind"), py::arg("memory_samples"), py::arg("planner") = MctsParams{},
       py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,

@@ -25,6 +25,7 @@
 //        kind 0 random, 1 full, 2 partial: the study's gliders 0..gliders-1 of one
 //        field seeded `seed`, each keyed (seed, g) -> track<g> (13 doubles per row)
 
+#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
 
 #include <cstdio>
@@ -119,7 +120,8 @@ int kernel(char** argv) {
   std::vector<double> v;
   const KolmogorovKernel kol(p);
   const LatticeKernel lat(p);
-  const PartialKernel tab = partial_kernel_table(p, GliderParams{}, MctsParams{}, 20);
+  const PartialKernel tab =
+      partial_kernel_table(p, planning_horizon(MctsParams{}, GliderParams{}.decision_interval), 20);
   for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
     const double r = in[i], t = in[i + 1];
     v.push_back(kind == 0 ? kol(r, t) : kind == 1 ? lat(r, t) : tab(r, t));
@@ -134,7 +136,9 @@ int gp(char** argv) {
   params.memory_samples = static_cast<int>(arg(argv, 4));
   const auto samples = static_cast<std::size_t>(arg(argv, 5));
   PartialPredictor g(
-      partial_kernel_table(p, GliderParams{}, MctsParams{}, params.memory_samples), params);
+      partial_kernel_table(p, planning_horizon(MctsParams{}, GliderParams{}.decision_interval),
+                           params.memory_samples),
+      params);
   const std::vector<double> in = read_stdin();
   std::size_t i = 0;
   for (std::size_t s = 0; s < samples; ++s, i += 7)
@@ -197,10 +201,11 @@ int flight_with(const D& dynamics, char** argv) {
   StudyFlightOf<D> flight(wind, dynamics);
   std::optional<FullPredictor> full;
   if (kind == 1) {
-    full.emplace(wind, full_information_params(dynamics, planner));
+    full.emplace(wind, full_information_params(planning_horizon(planner, dynamics.decision_interval())));
     flight.on_decision([&full](const FourierWind& f) { full->update(f); });
   }
-  const PartialKernel table = partial_kernel_table(p, dynamics, planner, gp.memory_samples);
+  const PartialKernel table = partial_kernel_table(
+      p, planning_horizon(planner, dynamics.decision_interval()), gp.memory_samples);
   for (int g = 0; g < gliders; ++g) {
     const auto gi = static_cast<std::uint64_t>(g);
     const auto start = initial_state(dynamics, wind.box_length(), seed, gi);

@@ -13,6 +13,7 @@
 
 #include "soaring/core/errors.hpp"
 #include "soaring/predict/gaussian_process.hpp"
+#include "soaring/presets/gliders.hpp"
 #include "soaring/study/kinds.hpp"
 #include "soaring/study/run.hpp"
 #include "soaring/study/text.hpp"
@@ -149,9 +150,9 @@ StudyConfig StudyConfig::paper() { return {}; }
 StudyConfig StudyConfig::reference() {
   StudyConfig c;
   c.preset = "reference";
-  c.glider = GliderParams::reference();
+  c.glider = reference_glider_params();
   c.glider.scales = Scales::reference();
-  c.planner = MctsParams::reference();
+  c.planner = reference_mcts_params();
   c.initial = InitialCondition::reference;
   c.sigma = 1.0;
   return c;

@@ -12,7 +12,7 @@
 #include <system_error>
 
 #include "soaring/core/errors.hpp"
-#include "soaring/sim/csv.hpp"
+#include "soaring/io/csv.hpp"
 #include "soaring/study/text.hpp"
 
 namespace soaring::study {

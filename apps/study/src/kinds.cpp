@@ -10,12 +10,18 @@
 #include "soaring/kernel/tabulated.hpp"
 #include "soaring/predict/full_information.hpp"
 #include "soaring/predict/gaussian_process.hpp"
-#include "soaring/sim/gliders.hpp"
+#include "soaring/presets/gliders.hpp"
 #include "soaring/study/text.hpp"
 
 namespace soaring::study {
 
 namespace {
+
+// The planning horizon [s] of the task's planners.
+template <Dynamics D>
+double horizon(const TaskGliders<D>& task) {
+  return planning_horizon(task.config().planner, task.dynamics().decision_interval());
+}
 
 struct RandomKind {
   static constexpr const char* name = "random";
@@ -46,9 +52,9 @@ struct PartialKind {
   static constexpr bool uses_memory = true;
   template <Dynamics D>
   static void build(TaskGliders<D>& task) {
-    const auto& table = task.template hold<PartialKernel>(partial_kernel_table(
-        task.wind_params(), task.dynamics(), task.config().planner,
-        task.configuration().memory_samples, task.config().flight.sample_interval));
+    const auto& table = task.template hold<PartialKernel>(
+        partial_kernel_table(task.wind_params(), horizon(task), task.configuration().memory_samples,
+                             task.config().flight.sample_interval));
     add_partial_gliders(task, table);
   }
 };
@@ -63,8 +69,8 @@ struct PartialLatticeKind {
   static void build(TaskGliders<D>& task) {
     using Table = Tabulated<LatticeKernel>;
     const auto& table = task.template hold<Table>(planning_kernel_table(
-        LatticeKernel(task.wind_params()), task.wind_params(), task.dynamics(),
-        task.config().planner, task.configuration().memory_samples,
+        LatticeKernel(task.wind_params()), task.wind_params(), horizon(task),
+        task.configuration().memory_samples,
         task.config().flight.sample_interval));
     add_partial_gliders(task, table);
   }
@@ -74,7 +80,7 @@ struct PartialLatticeKind {
 template <class P, Dynamics D>
 void add_full_gliders(TaskGliders<D>& task) {
   auto& full = task.template hold<P>(
-      task.wind(), full_information_params(task.dynamics(), task.config().planner));
+      task.wind(), full_information_params(horizon(task)));
   task.on_decision([&full](const FourierWind& f) { full.update(f); });
   for (int g = 0; g < task.count(); ++g)
     task.add_shared_mcts(full);

@@ -10,7 +10,7 @@
 #include "soaring/core/arithmetic.hpp"
 #include "soaring/core/errors.hpp"
 #include "soaring/dynamics/sailplane.hpp"
-#include "soaring/sim/csv.hpp"
+#include "soaring/io/csv.hpp"
 #include "soaring/study/files.hpp"
 #include "soaring/study/kinds.hpp"
 #include "soaring/study/text.hpp"

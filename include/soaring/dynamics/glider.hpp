@@ -35,13 +35,6 @@ struct GliderParams : BankControlParams {
   double lift_coefficient = 1.0;         // c_L (the printed "15" is the glide ratio)
   double drag_coefficient = 1.0 / 15.0;  // c_D: glide ratio c_L / c_D = 15
 
-  static GliderParams paper() { return {}; }
-  static GliderParams reference() {
-    GliderParams p;
-    p.decision_interval = 1.0;
-    return p;
-  }
-
   void validate() const {
     detail::require_positive(lift_coefficient, "GliderParams.lift_coefficient");
     detail::require_positive(drag_coefficient, "GliderParams.drag_coefficient");

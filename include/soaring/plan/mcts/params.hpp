@@ -1,12 +1,14 @@
 #pragma once
 // The options of the Mcts planner (docs/planning.md): MctsChoice,
-// MctsParams and the tree node MctsNode. The tree policy is a
+// MctsParams, the tree node MctsNode and copy_subtree. The tree policy is a
 // type (plan/mcts/selection.hpp); a decision returns a Decision
 // (plan/concepts.hpp).
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "soaring/core/errors.hpp"
 #include "soaring/dynamics/concepts.hpp"
@@ -40,15 +42,6 @@ struct MctsParams {
   // overlap) and backs them up in order. Deterministic for any value.
   int batch = 1;
 
-  static MctsParams paper() { return {}; }
-  // The authors' code: depth 12 (at 1 s decisions), 1000 playouts.
-  static MctsParams reference() {
-    MctsParams p;
-    p.depth = 12;
-    p.playouts = 1000;
-    return p;
-  }
-
   void validate() const {
     detail::require(depth >= 1 && depth <= 200, "MctsParams.depth", depth,
                     "an integer in [1, 200]");
@@ -67,6 +60,13 @@ struct MctsParams {
   }
 };
 
+// The planning horizon [s]: how far ahead of a decision the planner's
+// predictions reach, its depth of decision intervals plus one interval of
+// margin. Kernel tables and full-information predictors are sized by it.
+[[nodiscard]] inline double planning_horizon(const MctsParams& p, double decision_interval) noexcept {
+  return (p.depth + 1) * decision_interval;
+}
+
 // One tree node: the segment flown after the parent's segment with the
 // controls of `state` (the parent's state changed by `move`). States are
 // non-dimensional.
@@ -83,5 +83,30 @@ struct MctsNode {
   std::uint8_t depth = 0;     // 0 for the root
   std::uint32_t stamp = 0;    // decision whose state is cached
 };
+
+// The subtree of nodes[root] copied breadth first into `out` (its root at
+// 0, depths relative to it, children contiguous): subtree reuse's new tree.
+template <class State>
+void copy_subtree(const std::vector<MctsNode<State>>& nodes, int root,
+                  std::vector<MctsNode<State>>& out) {
+  out.clear();
+  out.push_back(nodes[static_cast<std::size_t>(root)]);
+  out[0].parent = -1;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const int old_first = out[i].first_child;
+    if (old_first < 0) continue;
+    const int count = out[i].child_count;
+    out[i].first_child = static_cast<int>(out.size());
+    for (int c = 0; c < count; ++c) {
+      MctsNode<State> n = nodes[static_cast<std::size_t>(old_first + c)];
+      n.parent = static_cast<int>(i);
+      n.depth = static_cast<std::uint8_t>(out[i].depth + 1);
+      out.push_back(n);
+    }
+  }
+  const int base = out[0].depth;
+  for (auto& n : out) n.depth = static_cast<std::uint8_t>(n.depth - base);
+  out[0].depth = 0;
+}
 
 }  // namespace soaring

@@ -223,26 +223,7 @@ class Mcts {
 
   // Makes the previously chosen child's subtree the tree (reuse_subtree).
   void reroot() {
-    // Breadth-first copy of the chosen subtree into a fresh arena.
-    scratch_.clear();
-    scratch_.push_back(nodes_[chosen_]);
-    scratch_[0].parent = -1;
-    for (std::size_t i = 0; i < scratch_.size(); ++i) {
-      const int old_first = scratch_[i].first_child;
-      if (old_first < 0) continue;
-      const int count = scratch_[i].child_count;
-      scratch_[i].first_child = static_cast<int>(scratch_.size());
-      for (int c = 0; c < count; ++c) {
-        Node n = nodes_[old_first + c];
-        n.parent = static_cast<int>(i);
-        n.depth = static_cast<std::uint8_t>(scratch_[i].depth + 1);
-        scratch_.push_back(n);
-      }
-    }
-    // Depths relative to the new root.
-    const int base = scratch_[0].depth;
-    for (auto& n : scratch_) n.depth = static_cast<std::uint8_t>(n.depth - base);
-    scratch_[0].depth = 0;
+    copy_subtree(nodes_, chosen_, scratch_);
     std::swap(nodes_, scratch_);
     chosen_ = -1;
     hot_.resize(nodes_.size());

@@ -13,8 +13,10 @@
 //
 // StudyFlightOf<D> flies any mix of them in one FourierWind; FullPilot,
 // PartialPilot and StudyFlight are the Glider's. The kernel table covers the
-// lags and distances a planner asks for (partial_kernel_table), with the
-// planning horizon of the model's own decision interval.
+// lags and distances a planner asks for (partial_kernel_table) over a
+// planning horizon in seconds (planning_horizon). And the paper's and the
+// authors' code's settings (paper_glider_params, reference_mcts_params, ...).
+// Not part of the umbrella header soaring.hpp.
 
 #include <algorithm>
 #include <cmath>
@@ -47,59 +49,49 @@ using PartialPilot = PartialPilotOf<Glider>;
 using FullPilot = FullPilotOf<Glider>;
 using StudyFlight = StudyFlightOf<Glider>;
 
+// The settings of the published text (paper) and of the authors' code
+// (reference): the decision interval (0.5 s; 1 s) and the search (depth 20
+// and 10^4 playouts; depth 12 and 1000 playouts).
+inline GliderParams paper_glider_params() { return {}; }
+inline GliderParams reference_glider_params() {
+  GliderParams p;
+  p.decision_interval = 1.0;
+  return p;
+}
+inline MctsParams paper_mcts_params() { return {}; }
+inline MctsParams reference_mcts_params() {
+  MctsParams p;
+  p.depth = 12;
+  p.playouts = 1000;
+  return p;
+}
+
 // A kernel tabulated over the distances and lags a planner meets: r up to
 // the half box diagonal (beyond it the kernel is ~0; lookups there fall back
 // to the kernel itself and are counted), t up to the memory span plus the
-// planning horizon plus one interval.
+// planning horizon [s] (planning_horizon, plan/mcts/params.hpp).
 template <class K>
-Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind,
-                                   const BankControlParams& glider, const MctsParams& planner,
+Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind, double horizon_s,
                                    int memory_samples, double sample_interval = 0.5) {
   const Scales& sc = wind.scales;
   const double r_max = sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0;
-  const double t_max = sc.time_to_nd(memory_samples * sample_interval +
-                                     (planner.depth + 1) * glider.decision_interval);
+  const double t_max = sc.time_to_nd(memory_samples * sample_interval + horizon_s);
   return Tabulated<K>(std::move(kernel), r_max, t_max);
-}
-// The same for a model's own decision interval.
-template <class K, Dynamics D>
-Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind, const D& dynamics,
-                                   const MctsParams& planner, int memory_samples,
-                                   double sample_interval = 0.5) {
-  BankControlParams timing;
-  timing.decision_interval = dynamics.decision_interval();
-  return planning_kernel_table(std::move(kernel), wind, timing, planner, memory_samples,
-                               sample_interval);
 }
 
 // The paper's kernel, tabulated for planning (planning_kernel_table).
-inline PartialKernel partial_kernel_table(const WindParams& wind, const BankControlParams& glider,
-                                          const MctsParams& planner, int memory_samples,
-                                          double sample_interval = 0.5) {
-  return planning_kernel_table(KolmogorovKernel(wind), wind, glider, planner, memory_samples,
-                               sample_interval);
-}
-// The same for a model's own decision interval.
-template <Dynamics D>
-PartialKernel partial_kernel_table(const WindParams& wind, const D& dynamics,
-                                   const MctsParams& planner, int memory_samples,
-                                   double sample_interval = 0.5) {
-  return planning_kernel_table(KolmogorovKernel(wind), wind, dynamics, planner, memory_samples,
+inline PartialKernel partial_kernel_table(const WindParams& wind, double horizon_s,
+                                          int memory_samples, double sample_interval = 0.5) {
+  return planning_kernel_table(KolmogorovKernel(wind), wind, horizon_s, memory_samples,
                                sample_interval);
 }
 
-// A full-information predictor whose horizon covers the planner's.
-inline FullInformationParams full_information_params(const BankControlParams& glider,
-                                                     const MctsParams& planner) {
+// A full-information predictor whose horizon covers the planner's
+// (horizon_s: planning_horizon).
+inline FullInformationParams full_information_params(double horizon_s) {
   FullInformationParams p;
-  p.horizon = std::max(p.horizon, (planner.depth + 1) * glider.decision_interval);
+  p.horizon = std::max(p.horizon, horizon_s);
   return p;
-}
-template <Dynamics D>
-FullInformationParams full_information_params(const D& dynamics, const MctsParams& planner) {
-  BankControlParams timing;
-  timing.decision_interval = dynamics.decision_interval();
-  return full_information_params(timing, planner);
 }
 
 }  // namespace soaring
