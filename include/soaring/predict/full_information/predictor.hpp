@@ -29,19 +29,19 @@
 //            point (4 nodes x 3 components: 12 floats in a 16-lane float
 //            vector; one lattice: 3 in a 4-lane vector) and the s-weights of
 //            the slice folded in at the end. (Cubic Hermite in s from value
-//            and d/ds lattices, as in the authors' code, is 10x more
-//            accurate at equal spacing but needs twice the FFTs and memory;
-//            Lagrange's error is already 25x below the spatial one.)
+//            and d/ds lattices, as in the authors' code, is more accurate
+//            at equal spacing but needs twice the FFTs and memory, while
+//            Lagrange's error in s is already far below the spatial one:
+//            docs/full_information.md.)
 //   direct   exact values: the direct mode sum of a copy of the field
 //            (FourierWind::velocity), its modes scaled by e^(-s / tau_n)
 //            with scale_modes (ModeDecay) or the result by K(0, s)
 //            (ScalarDecay). Slow (a full mode sum per point, plus a copy of the
 //            modes per time for ModeDecay): for reference and tests.
 //
-// Measured (docs/full_information.md): tricubic on 128^3 (N = 64,
-// oversample 2) 0.9% RMS error relative to the field's RMS; Lagrange in s
-// with h = 3.5 s adds <= 3.6e-4 at tau_c = 16 s (2.5 s: 1.1e-4); float
-// storage adds ~1e-7.
+// The errors of the lattice path against the direct sum (in space, in s
+// and from float storage) are measured in docs/full_information.md and
+// asserted in tests/test_full_information.cpp.
 //
 // Leads: a query at time t uses s = t - t0 clamped to [0, H]: times before
 // t0 are answered as t0 (the field there is known, the predictor does not
