@@ -273,9 +273,10 @@ class Sailplane {
 
   // Initial state at x (docs/flight.md#initial-states-initial_state), c_L at
   // the start level (nearest best L/D): paper: horizontal ground velocity at
-  // that c_L's steady straight-glide airspeed (27.5 m/s for the defaults)
-  // along `heading`, bank 0; reference: the steady straight glide in still
-  // air, the bank level drawn uniformly by r01 in [0, 1) as the Glider's.
+  // that c_L's steady straight-glide airspeed (26.7 m/s at the default start
+  // level, c_L 0.8) along `heading`, bank 0; reference: the steady straight
+  // glide in still air, the bank level drawn uniformly by r01 in [0, 1) as
+  // the Glider's.
   [[nodiscard]] SailplaneState start(const Vec3& x, double heading, InitialCondition kind,
                                      double r01) const {
     SailplaneState s;
