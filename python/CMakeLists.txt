@@ -68,9 +68,15 @@ message(STATUS "soaring: Python module for ${Python3_EXECUTABLE} (${Python3_VERS
 
 set(SOARING_PYTHON_PACKAGE_DIR "${CMAKE_CURRENT_BINARY_DIR}/soaring")
 
-# NO_EXTRAS: no link-time optimisation and no stripping, so the module's code
-# is compiled exactly as the C++ programs it is compared with.
-pybind11_add_module(soaring_python MODULE NO_EXTRAS
+# The module's objects, compiled once: the bindings and the study's library
+# (soaring.study.run is the study program's own code; position-independent
+# here, so not the static library of the programs). They make the module
+# soaring._soaring and, for the tests, a second module with the catalogue's
+# extension examples (soaring_python_extending, below).
+# -fno-semantic-interposition keeps GCC's inlining, and so the floating-point
+# results, those of the programs.
+include("${PROJECT_SOURCE_DIR}/apps/study/sources.cmake")
+add_library(soaring_python_objects OBJECT
   src/module.cpp
   src/helpers.cpp
   src/wind.cpp
@@ -78,44 +84,61 @@ pybind11_add_module(soaring_python MODULE NO_EXTRAS
   src/dynamics.cpp
   src/flight.cpp
   src/env.cpp
-  src/study.cpp)
-# The study's library (apps/study) compiled into the module: soaring.study.run
-# is the study program's own code (position-independent here, so not the
-# static library of the programs). -fno-semantic-interposition keeps GCC's
-# inlining, and so the floating-point results, those of the programs.
-include("${PROJECT_SOURCE_DIR}/apps/study/sources.cmake")
-target_sources(soaring_python PRIVATE ${SOARING_STUDY_SOURCES} ${SOARING_STUDY_CLI_SOURCES})
-target_include_directories(soaring_python PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
-target_link_libraries(soaring_python PRIVATE soaring::soaring CLI11::CLI11 soaring_dev_flags)
-target_compile_options(soaring_python PRIVATE
+  src/study.cpp
+  ${SOARING_STUDY_SOURCES} ${SOARING_STUDY_CLI_SOURCES})
+target_include_directories(soaring_python_objects PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+target_link_libraries(soaring_python_objects PRIVATE pybind11::module soaring::soaring CLI11::CLI11
+  soaring_dev_flags)
+target_compile_options(soaring_python_objects PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 # The library's thread-local scratch of the mode sum (FourierWind, 176 bytes)
 # through the general-dynamic TLS model of shared objects (__tls_get_addr)
 # made velocities() ~8% slower than in an executable; the initial-exec model
 # is what executables use, and glibc's static TLS surplus for dlopen'ed
 # objects (512 bytes by default) holds it.
-target_compile_options(soaring_python PRIVATE
+target_compile_options(soaring_python_objects PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ftls-model=initial-exec>)
-set_target_properties(soaring_python PROPERTIES
-  OUTPUT_NAME _soaring
-  LIBRARY_OUTPUT_DIRECTORY "${SOARING_PYTHON_PACKAGE_DIR}"
+set_target_properties(soaring_python_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
 
-# The pure-Python files, copied next to the extension at build time.
+# A module soaring._soaring in `dir` from the objects and `extra` sources
+# (registrations of the catalogue). NO_EXTRAS: no link-time optimisation and
+# no stripping, so the module's code is compiled exactly as the C++ programs
+# it is compared with.
+function(soaring_python_module target dir)
+  pybind11_add_module(${target} MODULE NO_EXTRAS $<TARGET_OBJECTS:soaring_python_objects> ${ARGN})
+  target_include_directories(${target} PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+  target_link_libraries(${target} PRIVATE soaring::soaring CLI11::CLI11 soaring_dev_flags)
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>
+    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ftls-model=initial-exec>)
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME _soaring
+    LIBRARY_OUTPUT_DIRECTORY "${dir}"
+    CXX_VISIBILITY_PRESET hidden)
+endfunction()
+soaring_python_module(soaring_python "${SOARING_PYTHON_PACKAGE_DIR}")
+
+# The pure-Python files, copied next to an extension at build time:
+# soaring_python_files(<target> <dir>) for the module `target` in `dir`.
 set(_soaring_python_files __init__.py env.py spaces.py study.py)
-set(_soaring_python_copies "")
-foreach(_f IN LISTS _soaring_python_files)
-  add_custom_command(
-    OUTPUT "${SOARING_PYTHON_PACKAGE_DIR}/${_f}"
-    COMMAND "${CMAKE_COMMAND}" -E copy_if_different
-      "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}" "${SOARING_PYTHON_PACKAGE_DIR}/${_f}"
-    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}"
-    COMMENT "soaring: python/soaring/${_f}"
-    VERBATIM)
-  list(APPEND _soaring_python_copies "${SOARING_PYTHON_PACKAGE_DIR}/${_f}")
-endforeach()
-add_custom_target(soaring_python_files ALL DEPENDS ${_soaring_python_copies})
-add_dependencies(soaring_python soaring_python_files)
+function(soaring_python_files target dir)
+  set(_copies "")
+  foreach(_f IN LISTS _soaring_python_files)
+    add_custom_command(
+      OUTPUT "${dir}/${_f}"
+      COMMAND "${CMAKE_COMMAND}" -E copy_if_different
+        "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}" "${dir}/${_f}"
+      DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/soaring/${_f}"
+      COMMENT "soaring: python/soaring/${_f}"
+      VERBATIM)
+    list(APPEND _copies "${dir}/${_f}")
+  endforeach()
+  add_custom_target(${target}_files ALL DEPENDS ${_copies})
+  add_dependencies(${target} ${target}_files)
+endfunction()
+soaring_python_files(soaring_python "${SOARING_PYTHON_PACKAGE_DIR}")
 
 # ---------------------------------------------------------------------------
 # Install into site-packages (see the top of this file).
@@ -151,8 +174,24 @@ endif()
 # test_wind.py runs the oracle on two).
 # ---------------------------------------------------------------------------
 if(SOARING_BUILD_TESTS)
+  # The oracle flies the study's gliders through the catalogue, the study's
+  # library compiled in (as the module has it).
   add_executable(soaring_py_oracle tests/oracle.cpp)
+  if(TARGET soaring_study)
+    target_link_libraries(soaring_py_oracle PRIVATE soaring_study)
+  else()
+    target_sources(soaring_py_oracle PRIVATE ${SOARING_STUDY_SOURCES})
+    target_include_directories(soaring_py_oracle PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+  endif()
   target_link_libraries(soaring_py_oracle PRIVATE soaring::soaring soaring_dev_flags)
+
+  # A second package, <build>/python/extending/soaring, whose module also
+  # holds the catalogue's three extension examples (test-only registrations:
+  # python/tests/test_extending.py flies them from Python).
+  set(_soaring_extending_dir "${CMAKE_CURRENT_BINARY_DIR}/extending/soaring")
+  soaring_python_module(soaring_python_extending "${_soaring_extending_dir}"
+    ${SOARING_EXTENDING_SOURCES})
+  soaring_python_files(soaring_python_extending "${_soaring_extending_dir}")
 
   execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import pytest"
     RESULT_VARIABLE _soaring_pytest_rc OUTPUT_QUIET ERROR_QUIET)
@@ -178,7 +217,7 @@ if(SOARING_BUILD_TESTS)
         LABELS python
         TIMEOUT 300
         ENVIRONMENT
-          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};${_soaring_install_env}${_soaring_study_program}PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+          "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SOARING_PY_EXTENDING=${CMAKE_CURRENT_BINARY_DIR}/extending;SOARING_PY_ORACLE=$<TARGET_FILE:soaring_py_oracle>;SOARING_SOURCE_DIR=${PROJECT_SOURCE_DIR};${_soaring_install_env}${_soaring_study_program}PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
     endforeach()
   endif()
 endif()

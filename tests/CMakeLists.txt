@@ -93,6 +93,12 @@ add_test(NAME docs.self_contained
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake")
 set_tests_properties(docs.self_contained PROPERTIES LABELS docs)
+# The source files the docs show whole (the catalogue's extension examples of
+# docs/concepts.md) are those files, within the line counts stated.
+add_test(NAME docs.extending_examples
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_examples.cmake")
+set_tests_properties(docs.extending_examples PROPERTIES LABELS docs)
 
 # ---------------------------------------------------------------------------
 # The C++ code blocks of README.md and docs/*.md compile
@@ -104,7 +110,7 @@ set_tests_properties(docs.self_contained PROPERTIES LABELS docs)
 # file and line. Compiled without optimisation (nothing runs) and without
 # the unused-variable warnings (a block shows values it does not use).
 # ---------------------------------------------------------------------------
-set(SOARING_DOC_PROGRAMS 4 CACHE STRING
+set(SOARING_DOC_PROGRAMS 8 CACHE STRING
   "Translation units for the whole-program code blocks of the docs (tests/doc_snippets.cmake)")
 mark_as_advanced(SOARING_DOC_PROGRAMS)
 file(GLOB _soaring_doc_markdown CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")

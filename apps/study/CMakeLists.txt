@@ -12,6 +12,8 @@
 #                    dynamic load balancing), when MPI is found;
 #   study_custom_kind  the driver with one more glider kind registered
 #                    (custom_kind.cpp, docs/reproducing.md#adding-a-glider-kind);
+#   study_extended   the driver with the catalogue's three extension examples
+#                    (examples/extending/, docs/concepts.md#extending-the-catalogue);
 # the programs with SOARING_BUILD_EXAMPLES (they need CLI11), and their
 # program-level tests (label "study") with SOARING_BUILD_TESTS as well.
 
@@ -25,7 +27,7 @@ if(SOARING_BUILD_TESTS)
   find_package(doctest REQUIRED)
   include(doctest)
   set(_DOCTEST_DISCOVER_TESTS_SCRIPT "${PROJECT_SOURCE_DIR}/cmake/soaringDoctestAddTests.cmake")
-  add_executable(soaring_study_tests tests/test_study.cpp tests/test_kinds.cpp)
+  add_executable(soaring_study_tests tests/test_study.cpp tests/test_catalogue.cpp)
   target_include_directories(soaring_study_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   # soaring_doctest_main: the doctest main of tests/CMakeLists.txt, compiled once.
   target_link_libraries(soaring_study_tests PRIVATE soaring_doctest_main soaring::study
@@ -66,6 +68,9 @@ endfunction()
 soaring_add_study_program(study SOURCES main.cpp)
 soaring_add_study_program(study_mpi SOURCES main.cpp MPI)
 soaring_add_study_program(study_custom_kind SOURCES custom_kind.cpp)
+# The driver with the catalogue extended by the three examples of
+# docs/concepts.md#extending-the-catalogue (SOARING_EXTENDING_SOURCES).
+soaring_add_study_program(study_extended SOURCES main.cpp ${SOARING_EXTENDING_SOURCES})
 
 if(NOT SOARING_BUILD_TESTS)
   return()
@@ -131,6 +136,25 @@ add_test(NAME study.custom_kind
   COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study_custom_kind>"
     "-DARGS=${_study_custom_arg}" "-DWORK_DIR=${_study_work}/custom_kind" -P "${_study_script}")
 set_tests_properties(study.custom_kind PROPERTIES LABELS study TIMEOUT 300)
+
+# (a2') The catalogue's extension examples (examples/extending/), test-only
+# registrations of the program study_extended: a dynamics model and a
+# kernel, recorded in config.toml and read back from it by a fresh clone's
+# resume (the uninterrupted run's files); and a glider kind beside the
+# built-in ones, stopped and resumed.
+string(REPLACE ";" "|" _study_ext_arg
+  "${_study_tiny};--series;false;--dynamics;agile-glider;--kernel;von-karman")
+add_test(NAME study.extended_model_kernel
+  COMMAND "${CMAKE_COMMAND}" -DMODE=clone "-DSTUDY=$<TARGET_FILE:study_extended>"
+    "-DARGS=${_study_ext_arg}" "-DWORK_DIR=${_study_work}/extended_model_kernel"
+    -DEXPECT_CONFIG=kernel=von-karman -P "${_study_script}")
+set_tests_properties(study.extended_model_kernel PROPERTIES LABELS study TIMEOUT 300)
+string(REPLACE ";" "|" _study_ext_kind_arg
+  "--n;8;--gliders;2;--fields;2;--duration;12;--t0;4;--t1;12;--playouts;50;--depth;4;--tau-c;16,inf;--kinds;random,persistence,full;--seed;3;--threads;1")
+add_test(NAME study.extended_kind
+  COMMAND "${CMAKE_COMMAND}" -DMODE=resume "-DSTUDY=$<TARGET_FILE:study_extended>"
+    "-DARGS=${_study_ext_kind_arg}" "-DWORK_DIR=${_study_work}/extended_kind" -P "${_study_script}")
+set_tests_properties(study.extended_kind PROPERTIES LABELS study TIMEOUT 300)
 
 # (a3) A sweep continued on a fresh clone from its committed files (config.toml,
 # finished task files, runs.log; no time series): the uninterrupted summary.

@@ -9,19 +9,26 @@
 // of the energy height V^2 / 2g + z), in m/s, fitted after the first fifth
 // of the flight; the study's statistics use 200-500 s (apps/study).
 //
-// --dynamics sailplane flies the Sailplane (bank and c_L control) instead
-// of the paper's glider (docs/dynamics.md).
+// The kinds, the aircraft and the partial glider's prior are the
+// catalogue's (docs/concepts.md#the-catalogue): any registered kind
+// (--kinds), model (--dynamics sailplane flies the Sailplane, bank and c_L
+// control, docs/dynamics.md) or kernel (--kernel). Glider g of every kind
+// starts from the same state and plans with the same random streams, as in
+// the study, so the kinds are compared fairly.
 //
 //   quickstart [--n 64] [--tau-c 32] [--sigma 1] [--seed 1] [--time 100]
-//              [--gliders 2] [--memory-samples 40] [--playouts 10000] [--csv tracks.csv]
-//              [--dynamics glider|sailplane] [--sailplane-cd0 0.00947]
-//              [--sailplane-k 0.0165] [--wing-loading 35]
+//              [--gliders 2] [--kinds random,full,partial] [--memory-samples 40]
+//              [--playouts 10000] [--depth 20] [--csv tracks.csv]
+//              [--dynamics glider|sailplane|...] [--kernel kolmogorov|...]
+//              [--sailplane-cd0 0.00947] [--sailplane-k 0.0165] [--wing-loading 35]
 
 #include <CLI/CLI.hpp>
 #include <soaring/io/csv.hpp>
-#include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
+#include <soaring/study/catalogue.hpp>
 
+#include <algorithm>
+#include <any>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -41,58 +48,59 @@ struct Options {
   soaring::WindParams wind;
   double duration = 100.0;
   int per_kind = 2;
+  std::vector<std::string> kinds{"random", "full", "partial"};
   int memory_samples = 40;
   soaring::MctsParams planner;  // depth 20, 10^4 playouts, C = 0.5
+  std::string dynamics = "glider", kernel = "kolmogorov";
+  soaring::SailplaneParams sailplane;
   std::string csv;
 };
 
-// The three kinds of glider, all flying the model `dynamics`.
-template <soaring::Dynamics D>
-void fly(const D& dynamics, const Options& o) {
+// Gliders of the kinds `o.kinds`, all flying the model `o.dynamics`.
+void fly(const Options& o) {
   using namespace soaring;
-  FourierWind wind(o.wind);
+  using namespace soaring::study;
   GpParams gp_params;
   gp_params.memory_samples = o.memory_samples;
   gp_params.validate();
   o.planner.validate();
+  const DynamicsModel& model = find_dynamics(o.dynamics);
+  StudyConfig settings = StudyConfig::paper();  // the model's settings: the paper's
+  settings.sailplane = o.sailplane;
+  FourierWind wind(o.wind);
+  const auto flight = model.flight(wind, model.make(settings), FlightParams{});
+  std::vector<std::string> label;
+  for (int g = 0; g < o.per_kind; ++g)
+    for (const std::string& kind : o.kinds) {
+      GliderSpec spec;  // glider g of field seed `seed`: its start and its planner's streams
+      spec.glider = static_cast<std::uint64_t>(g);
+      spec.field_seed = spec.planner_seed = o.wind.seed;
+      spec.planner = o.planner;
+      spec.memory_samples = o.memory_samples;
+      spec.kernel = find_kernel(o.kernel).name;
+      const GliderKind& k = find_glider_kind(kind);
+      flight->add(k, spec, std::any{}, InitialCondition::paper);
+      label.push_back(k.uses_memory ? kind + " M=" + std::to_string(o.memory_samples) : kind);
+    }
 
-  const double horizon = planning_horizon(o.planner, dynamics.decision_interval());  // s
-  FullPredictor full(wind, full_information_params(horizon));
-  const PartialKernel table = partial_kernel_table(o.wind, horizon, o.memory_samples);
-  StudyFlightOf<D> flight(wind, dynamics);
-  flight.on_decision([&](const FourierWind& f) { full.update(f); });
-  std::vector<std::string> kind;
-  std::uint64_t id = 0;
-  for (int g = 0; g < o.per_kind; ++g) {
-    // Each trio starts from the same state, so the kinds are compared fairly.
-    const typename D::State start = initial_state(dynamics, wind.box_length(), o.wind.seed, g);
-    flight.add(RandomPilot<D>(dynamics, o.wind.seed, id++), start);
-    kind.push_back("random");
-    flight.add(FullPilotOf<D>(full, dynamics, o.planner, o.wind.seed, id++), start);
-    kind.push_back("full");
-    flight.add(PartialPilotOf<D>(PartialPredictor(table, gp_params), dynamics, o.planner,
-                                 o.wind.seed, id++),
-               start);
-    kind.push_back("partial M=" + std::to_string(o.memory_samples));
-  }
-
-  std::fprintf(stderr, "quickstart: N = %d, tau_c = %g s, %d gliders, %g s of flight\n",
-               o.wind.n, o.wind.tau_c, static_cast<int>(flight.size()), o.duration);
+  std::fprintf(stderr, "quickstart: N = %d, tau_c = %g s, %d gliders (%s), %g s of flight\n",
+               o.wind.n, o.wind.tau_c, static_cast<int>(flight->size()), o.dynamics.c_str(),
+               o.duration);
   const double chunk = 10.0;
   for (double t = 0.0; t < o.duration - 1e-9;) {
     const double step = std::min(chunk, o.duration - t);
-    flight.run(step);
+    flight->run(step);
     t += step;
     std::fprintf(stderr, "\r  t = %5.0f / %.0f s", t, o.duration);
   }
   std::fprintf(stderr, "\n");
 
   const double t0 = o.duration / 5.0;
-  std::printf("%-8s %-12s %14s %16s %12s\n", "glider", "kind", "climb [m/s]",
+  std::printf("%-8s %-20s %14s %16s %12s\n", "glider", "kind", "climb [m/s]",
               "energy gain [m/s]", "final z [m]");
-  for (std::size_t i = 0; i < flight.size(); ++i) {
-    const auto rows = flight.track(i);
-    std::printf("%-8zu %-12s %14.3f %16.3f %12.1f\n", i, kind[i].c_str(),
+  for (std::size_t i = 0; i < flight->size(); ++i) {
+    const auto rows = flight->track(i);
+    std::printf("%-8zu %-20s %14.3f %16.3f %12.1f\n", i, label[i].c_str(),
                 slope(rows, t0, o.duration, false), slope(rows, t0, o.duration, true),
                 rows.back().z);
   }
@@ -100,9 +108,9 @@ void fly(const D& dynamics, const Options& o) {
     CsvWriter out(o.csv,
                   "glider,kind,t_s,x_m,y_m,z_m,bank_deg,energy_m,drag_m,updraft_m,gust_m,"
                   "wx_mps,wy_mps,wz_mps,lift_coefficient");
-    for (std::size_t i = 0; i < flight.size(); ++i)
-      for (const auto& r : flight.track(i))
-        out.row(i, kind[i], r.t, r.x, r.y, r.z, r.bank, r.energy, r.drag, r.updraft, r.gust,
+    for (std::size_t i = 0; i < flight->size(); ++i)
+      for (const auto& r : flight->track(i))
+        out.row(i, label[i], r.t, r.x, r.y, r.z, r.bank, r.energy, r.drag, r.updraft, r.gust,
                 r.wx, r.wy, r.wz, r.lift);
     out.commit();
     std::fprintf(stderr, "wrote %s\n", o.csv.c_str());
@@ -115,33 +123,31 @@ int main(int argc, char** argv) {
   CLI::App app{"soaring quickstart: random, full- and partial-information gliders in turbulence"};
   Options o;
   o.wind.seed = 1;
-  std::string dynamics = "glider";
-  soaring::SailplaneParams sailplane;
   app.add_option("--n", o.wind.n, "Fourier modes per axis (even, 4..512)");
   app.add_option("--tau-c", o.wind.tau_c, "correlation time tau_c [s] (inf: frozen)");
   app.add_option("--sigma", o.wind.sigma, "per-component RMS wind [m/s]");
   app.add_option("--seed", o.wind.seed, "random seed (field, starts, planners)");
   app.add_option("--time", o.duration, "flight time [s]")->check(CLI::PositiveNumber);
   app.add_option("--gliders", o.per_kind, "gliders of each kind")->check(CLI::Range(1, 100));
+  app.add_option("--kinds", o.kinds, "glider kinds, comma-separated (the catalogue's; below)")
+      ->delimiter(',');
   app.add_option("--memory-samples", o.memory_samples,
                  "partial-information memory M (samples, 0.5 s apart)");
   app.add_option("--playouts", o.planner.playouts, "MCTS playouts per decision");
   app.add_option("--depth", o.planner.depth, "MCTS depth (decisions of 0.5 s)");
   app.add_option("--csv", o.csv, "write every glider's track (t, x, y, z, ...) to this CSV");
-  app.add_option("--dynamics", dynamics, "the aircraft model: glider or sailplane")
-      ->check(CLI::IsMember({"glider", "sailplane"}));
-  app.add_option("--sailplane-cd0", sailplane.zero_lift_drag,
+  app.add_option("--dynamics", o.dynamics, "the aircraft model: glider, sailplane, ... (below)");
+  app.add_option("--kernel", o.kernel, "the partial glider's prior: kolmogorov, ... (below)");
+  app.add_option("--sailplane-cd0", o.sailplane.zero_lift_drag,
                  "sailplane zero-lift drag coefficient c_D0");
-  app.add_option("--sailplane-k", sailplane.induced_drag_factor,
+  app.add_option("--sailplane-k", o.sailplane.induced_drag_factor,
                  "sailplane induced-drag factor k (c_D = c_D0 + k c_L^2)");
-  app.add_option("--wing-loading", sailplane.wing_loading, "sailplane wing loading [kg/m^2]");
+  app.add_option("--wing-loading", o.sailplane.wing_loading, "sailplane wing loading [kg/m^2]");
+  app.footer(soaring::study::catalogue_text());
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (dynamics == "sailplane")
-      fly(soaring::Sailplane(sailplane), o);
-    else
-      fly(soaring::Glider{}, o);
+    fly(o);
   } catch (const soaring::invalid_argument& e) {
     std::fprintf(stderr, "quickstart: %s\n", e.what());
     return 2;

@@ -39,10 +39,15 @@ from ._soaring import (  # noqa: F401
     SquaredExponentialKernel,
     TabulatedKernel,
     WindParams,
+    catalogue,
     climb_rate,
+    dynamics_names,
     field_seed,
     get_max_threads,
+    glider_kinds,
     initial_state,
+    kernel_names,
+    kernel_table,
     openmp,
     partial_kernel_table,
     set_num_threads,
@@ -55,13 +60,16 @@ __all__ = [
     "Glider", "GliderParams", "GliderState", "GpParams", "GustTerm", "InvalidArgument",
     "KolmogorovKernel", "LatticeKernel", "MctsChoice", "MctsParams", "Sailplane",
     "SailplaneParams", "SailplaneState", "Scales", "SquaredExponentialKernel",
-    "TabulatedKernel", "WindParams", "climb_rate", "field_seed",
-    "initial_state", "openmp", "partial_kernel_table", "fly", "glider_climb_rate",
+    "TabulatedKernel", "WindParams", "catalogue", "climb_rate", "dynamics_names", "field_seed",
+    "glider_kinds", "initial_state", "kernel_names", "kernel_table", "openmp",
+    "partial_kernel_table", "fly", "glider_climb_rate",
     "set_num_threads", "get_max_threads", "track_columns",
 ]
 
 __version__ = "0.1.0"
 
+# The study's three kinds, fly()'s default; every registered kind:
+# glider_kinds() (the catalogue, docs/concepts.md#the-catalogue).
 KINDS = ("random", "full", "partial")
 
 
@@ -75,33 +83,44 @@ def glider_climb_rate(track, t0, t1, record_interval=0.5, column="z"):
 
 
 def fly(wind, kinds=KINDS, gliders=2, duration=100.0, *, dynamics=None, planner=None,
-        memory_samples=40, flight=None, initial="paper"):
-    """Flies gliders of the study's kinds in one field, as the study does.
+        memory_samples=40, kernel=None, tree_policy="uct", segment_map=False, flight=None,
+        initial="paper"):
+    """Flies gliders of registered kinds in one field, as the study does.
 
     ``wind`` is a ``WindParams`` (a fresh field is built) or a ``FourierWind``
-    (flown in and advanced). Glider ``g`` of every kind starts at
-    ``initial_state(dynamics, box, seed, g)`` and its policy or planner is
-    keyed by ``(seed, g)`` (``seed`` the wind's), so the kinds fly the same
-    starts in the same flow. Returns ``{kind: [track, ...]}``, each track a
-    structured array of ``FLIGHT_ROW_DTYPE`` (SI). The C++ work runs without
-    the GIL.
+    (flown in and advanced). ``kinds`` is a list of registered glider kinds
+    (``glider_kinds()``); ``dynamics`` a ``Glider``, a ``Sailplane`` or a
+    registered model's name (``dynamics_names()``; default ``Glider()``);
+    ``kernel`` the partial kinds' prior: None (Kolmogorov's), a registered
+    kernel's name (``kernel_names()``) or a ``TabulatedKernel``. Glider ``g``
+    of every kind starts at the study's initial state of glider ``g`` of the
+    field's seed, and its policy or planner is keyed by ``(seed, g)``, so the
+    kinds fly the same starts in the same flow. Returns ``{kind: [track,
+    ...]}``, each track a structured array of ``FLIGHT_ROW_DTYPE`` (SI). The
+    C++ work runs without the GIL.
     """
+    if isinstance(kinds, str):
+        raise ValueError(f"fly kinds: expected a list of kind names, got the string {kinds!r}")
+    kinds = tuple(kinds)
+    registered = glider_kinds()
+    for k in kinds:
+        if k not in registered:
+            raise ValueError(f"fly kinds: unknown kind {k!r} (allowed: {', '.join(registered)})")
+    if isinstance(gliders, bool) or not isinstance(gliders, int) or not 1 <= gliders <= 100000:
+        raise ValueError(f"fly gliders: expected an integer in [1, 100000], got {gliders!r}")
     field = wind if isinstance(wind, FourierWind) else FourierWind(wind)
     dynamics = Glider() if dynamics is None else dynamics
     planner = MctsParams() if planner is None else planner
     flight = FlightParams() if flight is None else flight
-    kinds = tuple(kinds)
-    for k in kinds:
-        if k not in KINDS:
-            raise ValueError(f"fly kinds: unknown kind {k!r} (allowed: {', '.join(KINDS)})")
     f = Flight(field, dynamics, flight)
     seed = field.params.seed
     index = {}
     for kind in kinds:
         for g in range(gliders):
-            start = initial_state(dynamics, field.box_length, seed, g, initial)
-            index[kind, g] = f.add(kind, start, seed, g, planner=planner,
-                                   memory_samples=memory_samples)
+            index[kind, g] = f.add(kind, None, seed, g, planner=planner,
+                                   memory_samples=memory_samples, kernel=kernel,
+                                   tree_policy=tree_policy, segment_map=segment_map,
+                                   initial=initial)
     f.run(duration)
     return {kind: [f.track(index[kind, g]) for g in range(gliders)] for kind in kinds}
 

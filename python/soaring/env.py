@@ -76,6 +76,7 @@ else:
 __all__ = [
     "SoaringEnv",
     "SoaringVectorEnv",
+    "BaselinePolicy",
     "RandomPolicy",
     "MctsPolicy",
     "evaluate",
@@ -124,13 +125,6 @@ class _Core:
         if not 1 <= self.num_gliders <= self.gliders_per_field:
             raise ValueError(
                 f"num_gliders: expected 1..gliders_per_field = {self.gliders_per_field}, got {num_gliders}")
-        interval = self.dynamics.decision_interval
-        steps = episode_seconds / interval
-        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9):
-            raise ValueError(
-                f"episode_seconds: expected a positive multiple of the decision interval {interval} s, got {episode_seconds}")
-        self.episode_seconds = float(episode_seconds)
-        self.episode_steps = int(round(steps))
         gp = np.asarray(gp_points, dtype=np.float64).reshape(-1, 3) if len(gp_points) else np.zeros((0, 3))
         self.gp_points = gp
         self.history = int(history)
@@ -139,6 +133,13 @@ class _Core:
             self.wind_params, self.dynamics, flight=self.flight_params, history=self.history,
             memory_samples=self.memory_samples, gp_points=gp, planner=self.planner,
             initial=initial)
+        interval = self.core.decision_interval
+        steps = episode_seconds / interval
+        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9):
+            raise ValueError(
+                f"episode_seconds: expected a positive multiple of the decision interval {interval} s, got {episode_seconds}")
+        self.episode_seconds = float(episode_seconds)
+        self.episode_steps = int(round(steps))
         self.observation_names = observation_names(self.history, len(gp))
         moves = self.core.all_moves
         self.move_offset = int(min(moves))
@@ -260,7 +261,7 @@ class SoaringEnv(_Core, _EnvBase):
     """One glider of the study in one of its fields (Gymnasium API).
 
     Keyword arguments: ``wind`` (WindParams: n, box, sigma, tau_c; its seed is
-    replaced by the field's), ``dynamics`` (Glider() or Sailplane()),
+    replaced by the field's), ``dynamics`` (Glider(), Sailplane() or a registered model's name),
     ``episode_seconds`` (100), ``fields`` (a count, fields 0..count-1, or a
     list of field indices), ``seed`` (the study's seed of the field seeds, 1),
     ``gliders_per_field`` (the glider indices drawn from, 20), ``history``
@@ -359,6 +360,20 @@ class _Planned:
         if isinstance(self.env, SoaringVectorEnv):
             return moves
         return np.int64(moves[0])
+
+
+class BaselinePolicy(_Planned):
+    """The glider of a registered kind (``soaring.glider_kinds()``) as a
+    policy: the moves the study's glider of that kind would take from the
+    environment's state, with the environment's planner and memory, keyed by
+    (field seed, glider) as in the study."""
+
+    def __init__(self, env, kind):
+        if kind not in _soaring.glider_kinds():
+            raise ValueError(f"BaselinePolicy kind: unknown kind {kind!r} (allowed: "
+                             f"{', '.join(_soaring.glider_kinds())})")
+        super().__init__(env)
+        self.kind = kind
 
 
 class RandomPolicy(_Planned):

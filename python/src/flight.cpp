@@ -1,149 +1,47 @@
-// Flights of one FourierWind with the study's three glider kinds
-// (docs/flight.md): soaring::StudyFlightOf<Glider> or <Sailplane>, with the
-// random, full-information and partial-information pilots.
+// Flights of one FourierWind with gliders of the catalogue's kinds
+// (docs/concepts.md#the-catalogue): the catalogue's AnyFlight of a
+// registered dynamics model, the same flight as a study task's.
 
 #include "helpers.hpp"
 #include "bindings.hpp"
 
-#include <map>
-#include <type_traits>
+#include <soaring/study/text.hpp>
+
+#include <any>
 #include <memory>
-#include <utility>
+#include <string>
 
 namespace soaring::python {
 
 namespace {
 
-struct AnyFlight {
-  virtual ~AnyFlight() = default;
-  virtual void run(double duration) = 0;
-  [[nodiscard]] virtual std::size_t size() const = 0;
-  [[nodiscard]] virtual std::span<const FlightRow> track(std::size_t i) const = 0;
-  [[nodiscard]] virtual py::object state(std::size_t i) const = 0;
-  [[nodiscard]] virtual EnergyBudget budget(std::size_t i) const = 0;
-  [[nodiscard]] virtual double time() const = 0;
-  [[nodiscard]] virtual std::int64_t steps() const = 0;
-  [[nodiscard]] virtual std::string kind(std::size_t i) const = 0;
-  virtual std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                          std::uint64_t glider, const MctsParams& planner, int memory_samples,
-                          const py::object& kernel) = 0;
-};
-
-template <class D>
-class FlightImpl final : public AnyFlight {
- public:
-  FlightImpl(FourierWind& wind, const D& dynamics, const FlightParams& params)
-      : wind_(&wind), dynamics_(dynamics), params_(params), flight_(wind, dynamics, params) {}
-
-  void run(double duration) override { flight_.run(duration); }
-  [[nodiscard]] std::size_t size() const override { return flight_.size(); }
-  [[nodiscard]] std::span<const FlightRow> track(std::size_t i) const override {
-    check(i);
-    return flight_.track(i);
-  }
-  [[nodiscard]] py::object state(std::size_t i) const override {
-    check(i);
-    return py::cast(flight_.state(i));
-  }
-  [[nodiscard]] EnergyBudget budget(std::size_t i) const override {
-    check(i);
-    return flight_.budget(i);
-  }
-  [[nodiscard]] double time() const override { return flight_.time(); }
-  [[nodiscard]] std::int64_t steps() const override { return flight_.steps(); }
-  [[nodiscard]] std::string kind(std::size_t i) const override {
-    check(i);
-    return kinds_[i];
-  }
-
-  std::size_t add(const std::string& kind, const py::object& start, std::uint64_t seed,
-                  std::uint64_t glider, const MctsParams& planner, int memory_samples,
-                  const py::object& kernel) override {
-    typename D::State s;
-    try {
-      s = start.cast<typename D::State>();
-    } catch (const py::cast_error&) {
-      value_error(std::string("Flight.add start: expected a ") +
-                  (std::is_same_v<D, Sailplane> ? "SailplaneState" : "GliderState") +
-                  " of the flight's dynamics");
-    }
-    planner.validate();
-    std::size_t index = 0;
-    if (kind == "random") {
-      index = flight_.add(RandomPilot<D>(dynamics_, seed, glider), s);
-    } else if (kind == "full") {
-      if (!full_) {
-        full_ = std::make_unique<FullPredictor>(
-            *wind_, full_information_params(planning_horizon(planner, dynamics_.decision_interval())));
-        full_depth_ = planner.depth;
-        FullPredictor* full = full_.get();
-        flight_.on_decision([full](const FourierWind& f) { full->update(f); });
-      } else if (planner.depth > full_depth_) {
-        throw soaring::invalid_argument(
-            "planner.depth", "soaring: invalid planner.depth = " + std::to_string(planner.depth) +
-                                 " (allowed: at most the depth of the flight's first full-"
-                                 "information glider, " + std::to_string(full_depth_) +
-                                 ", whose horizon the shared predictor covers)");
-      }
-      index = flight_.add(FullPilotOf<D>(*full_, dynamics_, planner, seed, glider), s);
-    } else if (kind == "partial") {
-      GpParams gp;
-      gp.memory_samples = memory_samples;
-      gp.validate();
-      const PartialKernel table = kernel.is_none() ? default_table(planner, memory_samples)
-                                                   : kernel_table(kernel);
-      index = flight_.add(
-          PartialPilotOf<D>(PartialPredictor(table, gp), dynamics_, planner, seed, glider), s);
-    } else {
-      throw soaring::invalid_argument("kind", "soaring: invalid kind = " + kind +
-                                                  " (allowed: 'random', 'full' or 'partial')");
-    }
-    kinds_.push_back(kind);
-    return index;
-  }
-
- private:
-  void check(std::size_t i) const {
-    if (i >= flight_.size())
-      throw py::index_error("Flight: glider " + std::to_string(i) + " of " +
-                            std::to_string(flight_.size()));
-  }
-  PartialKernel default_table(const MctsParams& planner, int memory_samples) {
-    const auto key = std::make_pair(planner.depth, memory_samples);
-    auto it = tables_.find(key);
-    if (it == tables_.end()) {
-      py::gil_scoped_release release;
-      it = tables_
-               .emplace(key, partial_kernel_table(
-                                 wind_->params(),
-                                 planning_horizon(planner, dynamics_.decision_interval()),
-                                 memory_samples, params_.sample_interval))
-               .first;
-    }
-    return it->second;
-  }
-  static PartialKernel kernel_table(const py::object& kernel) {
-    const auto& tab = kernel.cast<const TabulatedKernel&>();
-    if (const auto* k = std::get_if<Tabulated<KolmogorovKernel>>(&tab.table)) return *k;
-    value_error("Flight.add kernel: the partial-information pilot needs a TabulatedKernel of a "
-                "KolmogorovKernel");
-  }
-
-  FourierWind* wind_;
-  D dynamics_;
-  FlightParams params_;
-  std::unique_ptr<FullPredictor> full_;  // before flight_: the pilots point to it
-  int full_depth_ = 0;
-  std::map<std::pair<int, int>, PartialKernel> tables_;
-  StudyFlightOf<D> flight_;
-  std::vector<std::string> kinds_;
-};
-
 struct PyFlight {
-  std::unique_ptr<AnyFlight> impl;
+  std::unique_ptr<study::AnyFlight> impl;
   py::object wind;      // kept alive: the flight advances it
-  py::object dynamics;  // the Glider or Sailplane flown
+  py::object dynamics;  // the model flown, as given
+  std::size_t size() const { return impl->size(); }
+  void check(std::size_t i) const {
+    if (i >= impl->size())
+      throw py::index_error("Flight: glider " + std::to_string(i) + " of " +
+                            std::to_string(impl->size()));
+  }
 };
+
+// The kernel argument of Flight.add: None (the registered kernel
+// 'kolmogorov'), a registered kernel's name, or a TabulatedKernel.
+void kernel_arg(const py::object& kernel, study::GliderSpec& spec) {
+  if (kernel.is_none()) return;
+  if (py::isinstance<py::str>(kernel)) {
+    spec.kernel = study::find_kernel(kernel.cast<std::string>()).name;
+    return;
+  }
+  if (py::isinstance<TabulatedKernel>(kernel)) {
+    spec.table = std::make_shared<const study::KernelTable>(kernel.cast<const TabulatedKernel&>().table);
+    return;
+  }
+  value_error("Flight.add kernel: expected None, a registered kernel's name (" +
+              detail::study::join(study::kernel_names(), ", ") + ") or a TabulatedKernel");
+}
 
 }  // namespace
 
@@ -151,42 +49,82 @@ void bind_flight(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(FlightRow, t, x, y, z, bank, energy, drag, updraft, gust, wx, wy, wz, lift);
   m.attr("FLIGHT_ROW_DTYPE") = py::dtype::of<FlightRow>();
 
+  m.def("glider_kinds", &study::glider_kind_names,
+        "The registered glider kinds (the catalogue, docs/concepts.md#the-catalogue).");
+  m.def("dynamics_names", &study::dynamics_names, "The registered dynamics models.");
+  m.def("kernel_names", &study::kernel_names, "The registered kernels.");
+  m.def(
+      "catalogue",
+      [] {
+        py::dict kinds, models, kernels;
+        for (const std::string& n : study::glider_kind_names())
+          kinds[py::str(n)] = study::find_glider_kind(n).description;
+        for (const std::string& n : study::dynamics_names())
+          models[py::str(n)] = study::find_dynamics(n).description;
+        for (const std::string& n : study::kernel_names())
+          kernels[py::str(n)] = study::find_kernel(n).description;
+        py::dict out;
+        out["kinds"] = kinds;
+        out["dynamics"] = models;
+        out["kernels"] = kernels;
+        return out;
+      },
+      "The catalogue: {'kinds', 'dynamics', 'kernels'}, each {name: description}.");
+
   py::class_<PyFlight>(m, "Flight",
-                       "One FourierWind and its gliders (soaring::StudyFlightOf<D>, "
-                       "docs/flight.md): random, full- and partial-information pilots. The "
+                       "One FourierWind and its gliders of any registered kinds (the catalogue's "
+                       "flight, docs/flight.md), all flying one registered dynamics model. The "
                        "flight advances the wind it flies in. Rows (tracks) are SI.")
       .def(py::init([](const py::object& wind, const py::object& dynamics,
                        const FlightParams& params) {
              if (!py::isinstance<FourierWind>(wind)) value_error("Flight wind: expected a FourierWind");
              auto& w = wind.cast<FourierWind&>();
+             const DynamicsArg d = dynamics_arg(dynamics, "Flight dynamics");
              PyFlight f;
              f.wind = wind;
              f.dynamics = dynamics;
-             if (py::isinstance<Sailplane>(dynamics))
-               f.impl = std::make_unique<FlightImpl<Sailplane>>(w, dynamics.cast<const Sailplane&>(),
-                                                                params);
-             else if (py::isinstance<Glider>(dynamics))
-               f.impl =
-                   std::make_unique<FlightImpl<Glider>>(w, dynamics.cast<const Glider&>(), params);
-             else
-               value_error("Flight dynamics: expected a Glider or a Sailplane");
+             f.impl = d.model->flight(w, d.value, params);
              return f;
            }),
-           py::arg("wind"), py::arg("dynamics"), py::arg("params") = FlightParams{})
+           py::arg("wind"), py::arg("dynamics"), py::arg("params") = FlightParams{},
+           "dynamics: a Glider, a Sailplane or a registered model's name (dynamics_names()).")
       .def(
           "add",
           [](PyFlight& f, const std::string& kind, const py::object& start, std::uint64_t seed,
              std::uint64_t glider, const MctsParams& planner, int memory_samples,
-             const py::object& kernel) {
-            return f.impl->add(kind, start, seed, glider, planner, memory_samples, kernel);
+             const py::object& kernel, const std::string& tree_policy, bool segment_map,
+             const std::string& initial) {
+            const study::GliderKind& k = study::find_glider_kind(kind);
+            planner.validate();
+            GpParams gp;
+            gp.memory_samples = memory_samples;
+            gp.validate();
+            study::GliderSpec spec;
+            spec.glider = glider;
+            spec.field_seed = seed;
+            spec.planner_seed = seed;
+            spec.planner = planner;
+            spec.memory_samples = memory_samples;
+            spec.tree_policy = tree_policy_arg(tree_policy);
+            spec.segment_map = segment_map;
+            kernel_arg(kernel, spec);
+            const std::any s = state_arg(start, "Flight.add start");
+            const InitialCondition ic = initial_condition(initial);
+            py::gil_scoped_release release;  // kernel tables and predictors are built here
+            return f.impl->add(k, spec, s, ic);
           },
-          py::arg("kind"), py::arg("start"), py::arg("seed"), py::arg("glider"), py::kw_only(),
-          py::arg("planner") = MctsParams{}, py::arg("memory_samples") = 40,
-          py::arg("kernel") = py::none(),
-          "Adds a glider: kind 'random', 'full' or 'partial', from state `start`, its policy "
-          "keyed by (seed, glider) as in the study. 'partial' uses a GP of `memory_samples` "
-          "samples over `kernel` (default partial_kernel_table(wind.params, memory_samples, "
-          "planner)). Returns its index. Only before the first run().")
+          py::arg("kind"), py::arg("start") = py::none(), py::arg("seed") = 1,
+          py::arg("glider") = 0, py::kw_only(), py::arg("planner") = MctsParams{},
+          py::arg("memory_samples") = 40, py::arg("kernel") = py::none(),
+          py::arg("tree_policy") = "uct", py::arg("segment_map") = false,
+          py::arg("initial") = "paper",
+          "Adds a glider of a registered kind (glider_kinds()) from state `start`, or from "
+          "the study's initial state of glider `glider` of field seed `seed` when start is "
+          "None; its policy or planner is keyed by (seed, glider) as in the study. Kinds "
+          "with a memory use a GP of `memory_samples` samples over `kernel` (None: "
+          "'kolmogorov'; a registered kernel's name; or a TabulatedKernel). tree_policy "
+          "('uct', 'proportional', 'proportional-flt-min', 'reference') and segment_map are "
+          "the study's keys. Returns its index. Only before the first run().")
       .def(
           "run",
           [](PyFlight& f, double duration) {
@@ -202,19 +140,41 @@ void bind_flight(py::module_& m) {
       .def_property_readonly("wind", [](const PyFlight& f) { return f.wind; })
       .def_property_readonly("dynamics", [](const PyFlight& f) { return f.dynamics; })
       .def(
-          "track", [](const PyFlight& f, std::size_t i) { return rows_array(f.impl->track(i)); },
+          "track",
+          [](const PyFlight& f, std::size_t i) {
+            f.check(i);
+            return rows_array(f.impl->track(i));
+          },
           py::arg("i"),
           "Glider i's rows as a structured array (FLIGHT_ROW_DTYPE: t [s], x, y, z [m], bank "
           "[deg], energy, drag, updraft, gust [m], wx, wy, wz [m/s], lift).")
       .def(
-          "track_dict", [](const PyFlight& f, std::size_t i) { return rows_dict(f.impl->track(i)); },
+          "track_dict",
+          [](const PyFlight& f, std::size_t i) {
+            f.check(i);
+            return rows_dict(f.impl->track(i));
+          },
           py::arg("i"), "Glider i's rows as a dict of arrays.")
-      .def("state", [](const PyFlight& f, std::size_t i) { return f.impl->state(i); },
-           py::arg("i"))
       .def(
-          "budget", [](const PyFlight& f, std::size_t i) { return budget_dict(f.impl->budget(i)); },
+          "state",
+          [](const PyFlight& f, std::size_t i) {
+            f.check(i);
+            return state_object(f.impl->state(i));
+          },
+          py::arg("i"))
+      .def(
+          "budget",
+          [](const PyFlight& f, std::size_t i) {
+            f.check(i);
+            return budget_dict(f.impl->budget(i));
+          },
           py::arg("i"), "integrated drag, updraft, gust (v_c^2)")
-      .def("kind", [](const PyFlight& f, std::size_t i) { return f.impl->kind(i); },
+      .def(
+          "kind",
+          [](const PyFlight& f, std::size_t i) {
+            f.check(i);
+            return f.impl->kind(i);
+          },
            py::arg("i"));
 }
 

@@ -2,6 +2,10 @@
 
 #include "helpers.hpp"
 
+#include <soaring/study/text.hpp>
+
+#include <typeindex>
+
 #include <sstream>
 
 namespace soaring::python {
@@ -101,6 +105,41 @@ InitialCondition initial_condition(const std::string& kind) {
   if (kind == "reference") return InitialCondition::reference;
   throw soaring::invalid_argument("initial", "soaring: invalid initial = " + kind +
                                                  " (allowed: 'paper' or 'reference')");
+}
+
+DynamicsArg dynamics_arg(const py::object& dynamics, const std::string& name) {
+  DynamicsArg out;
+  if (py::isinstance<py::str>(dynamics)) {
+    out.model = &study::find_dynamics(dynamics.cast<std::string>());
+    out.value = out.model->make(study::StudyConfig::paper());
+    return out;
+  }
+  if (py::isinstance<Glider>(dynamics))
+    out.value = dynamics.cast<Glider>();
+  else if (py::isinstance<Sailplane>(dynamics))
+    out.value = dynamics.cast<Sailplane>();
+  else
+    value_error(name + ": expected a Glider, a Sailplane or the name of a registered model (" +
+                detail::study::join(study::dynamics_names(), ", ") + ")");
+  out.model = study::find_dynamics(std::type_index(out.value.type()));
+  return out;
+}
+
+py::object state_object(const std::any& state) {
+  if (const auto* g = std::any_cast<GliderState>(&state)) return py::cast(*g);
+  if (const auto* s = std::any_cast<SailplaneState>(&state)) return py::cast(*s);
+  value_error("state: this dynamics model's state has no Python type");
+}
+
+std::any state_arg(const py::object& start, const std::string& name) {
+  if (start.is_none()) return {};
+  if (py::isinstance<GliderState>(start)) return start.cast<GliderState>();
+  if (py::isinstance<SailplaneState>(start)) return start.cast<SailplaneState>();
+  value_error(name + ": expected None, a GliderState or a SailplaneState");
+}
+
+study::TreePolicyKind tree_policy_arg(const std::string& name) {
+  return study::parse_tree_policy(name);
 }
 
 py::array_t<FlightRow> rows_array(std::span<const FlightRow> rows) {

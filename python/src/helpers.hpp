@@ -12,17 +12,18 @@
 
 #include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
+#include <soaring/study/catalogue.hpp>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <any>
 #include <cstddef>
 #include <cstring>
 #include <span>
 #include <string>
-#include <variant>
 #include <vector>
 
 namespace soaring::python {
@@ -57,10 +58,26 @@ py::array_t<double> to_array(std::span<const double> v);
 // InitialCondition from "paper" / "reference".
 InitialCondition initial_condition(const std::string& kind);
 
-// The tables offered to Python (double storage): Tabulated<KolmogorovKernel>
-// or Tabulated<LatticeKernel>.
+// A dynamics argument: a Glider or a Sailplane object, or the name of a
+// registered model (soaring.dynamics_names(); made from the paper preset's
+// settings). ValueError naming `name` otherwise.
+struct DynamicsArg {
+  const study::DynamicsModel* model = nullptr;
+  std::any value;  // the model's D
+};
+DynamicsArg dynamics_arg(const py::object& dynamics, const std::string& name);
+// A model's state as its Python type (GliderState, SailplaneState); ValueError
+// for a model whose state has no Python type.
+py::object state_object(const std::any& state);
+// A start argument: None (empty) or a GliderState / SailplaneState.
+std::any state_arg(const py::object& start, const std::string& name);
+// TreePolicyKind from "uct", "proportional", "proportional-flt-min", "reference".
+study::TreePolicyKind tree_policy_arg(const std::string& name);
+
+// The tables offered to Python (double storage) of any kernel: the
+// catalogue's KernelTable (Tabulated<AnyKernel>).
 struct TabulatedKernel {
-  std::variant<Tabulated<KolmogorovKernel>, Tabulated<LatticeKernel>> table;
+  study::KernelTable table;
 };
 
 // Flight rows as a structured array of dtype FLIGHT_ROW_DTYPE (registered by

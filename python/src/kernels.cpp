@@ -4,13 +4,11 @@
 #include "helpers.hpp"
 #include "bindings.hpp"
 
+#include <cmath>
 #include <memory>
-#include <variant>
+#include <optional>
 
 namespace soaring::python {
-
-using TabKolmogorov = Tabulated<KolmogorovKernel>;
-using TabLattice = Tabulated<LatticeKernel>;
 
 namespace {
 
@@ -159,12 +157,8 @@ std::unique_ptr<AnyGp> make_gp(const py::object& k, const GpParams& p) {
   if (py::isinstance<SquaredExponentialKernel>(k))
     return std::make_unique<GpImpl<SquaredExponentialKernel>>(k.cast<SquaredExponentialKernel>(),
                                                               p);
-  if (py::isinstance<TabulatedKernel>(k)) {
-    const auto& tab = k.cast<const TabulatedKernel&>();
-    if (const auto* a = std::get_if<TabKolmogorov>(&tab.table))
-      return std::make_unique<GpImpl<TabKolmogorov>>(*a, p);
-    return std::make_unique<GpImpl<TabLattice>>(std::get<TabLattice>(tab.table), p);
-  }
+  if (py::isinstance<TabulatedKernel>(k))
+    return std::make_unique<GpImpl<study::KernelTable>>(k.cast<const TabulatedKernel&>().table, p);
   value_error(
       "GaussianProcess kernel: expected a KolmogorovKernel, LatticeKernel, "
       "SquaredExponentialKernel or TabulatedKernel, got " +
@@ -273,7 +267,7 @@ void bind_kernels(py::module_& m) {
 
   // ---- TabulatedKernel ----
   py::class_<TabulatedKernel> tab(m, "TabulatedKernel",
-                                  "Tabulated<K> of a KolmogorovKernel or LatticeKernel (docs/kernels.md#tabulatedk-real-soaringkerneltabulatedhpp): "
+                                  "Tabulated<AnyKernel> of a KolmogorovKernel, LatticeKernel or SquaredExponentialKernel, or of a registered kernel (kernel_table; docs/kernels.md#tabulatedk-real-soaringkerneltabulatedhpp): "
                                   "bicubic table over r <= r_max (l_c), |t| <= t_max (t_c), its "
                                   "error measured on construction.");
   tab.def(py::init([](const py::object& kernel, double r_max, double t_max, int r_cells,
@@ -283,17 +277,19 @@ void bind_kernels(py::module_& m) {
             o.t_cells = t_cells;
             o.random_checks = random_checks;
             o.seed = seed;
-            if (py::isinstance<KolmogorovKernel>(kernel)) {
-              const auto k = kernel.cast<KolmogorovKernel>();
-              py::gil_scoped_release release;
-              return TabulatedKernel{TabKolmogorov(k, r_max, t_max, o)};
-            }
-            if (py::isinstance<LatticeKernel>(kernel)) {
-              const auto k = kernel.cast<LatticeKernel>();
-              py::gil_scoped_release release;
-              return TabulatedKernel{TabLattice(k, r_max, t_max, o)};
-            }
-            value_error("TabulatedKernel kernel: expected a KolmogorovKernel or LatticeKernel");
+            std::optional<AnyKernel> k;
+            if (py::isinstance<KolmogorovKernel>(kernel))
+              k.emplace(kernel.cast<KolmogorovKernel>());
+            else if (py::isinstance<LatticeKernel>(kernel))
+              k.emplace(kernel.cast<LatticeKernel>());
+            else if (py::isinstance<SquaredExponentialKernel>(kernel))
+              k.emplace(kernel.cast<SquaredExponentialKernel>());
+            else
+              value_error("TabulatedKernel kernel: expected a KolmogorovKernel, LatticeKernel or "
+                          "SquaredExponentialKernel (a registered kernel by name: "
+                          "soaring.kernel_table)");
+            py::gil_scoped_release release;
+            return TabulatedKernel{study::KernelTable(*k, r_max, t_max, o)};
           }),
           py::arg("kernel"), py::arg("r_max"), py::arg("t_max"), py::kw_only(),
           py::arg("r_cells") = 128, py::arg("t_cells") = 16, py::arg("random_checks") = 2048,
@@ -301,57 +297,65 @@ void bind_kernels(py::module_& m) {
   tab.def(
          "__call__",
          [](const TabulatedKernel& k, const py::handle& r, const py::handle& t) {
-           return std::visit(
-               [&](const auto& table) {
-                 return broadcast_eval(r, t, "TabulatedKernel", 1 << 16,
-                                       [&table](double rv, double tv) { return table(rv, tv); });
-               },
-               k.table);
+           const study::KernelTable& table = k.table;
+           return broadcast_eval(r, t, "TabulatedKernel", 1 << 16,
+                                 [&table](double rv, double tv) { return table(rv, tv); });
          },
          py::arg("r"), py::arg("t"))
-      .def_property_readonly("variance",
-                             [](const TabulatedKernel& k) {
-                               return std::visit([](const auto& t) { return t.variance(); },
-                                                 k.table);
-                             })
+      .def_property_readonly("variance", [](const TabulatedKernel& k) { return k.table.variance(); })
       .def_property_readonly("max_error",
-                             [](const TabulatedKernel& k) {
-                               return std::visit([](const auto& t) { return t.max_error(); },
-                                                 k.table);
-                             })
+                             [](const TabulatedKernel& k) { return k.table.max_error(); })
       .def_property_readonly("fallbacks",
-                             [](const TabulatedKernel& k) {
-                               return std::visit([](const auto& t) { return t.fallbacks(); },
-                                                 k.table);
-                             })
-      .def_property_readonly("r_max",
-                             [](const TabulatedKernel& k) {
-                               return std::visit([](const auto& t) { return t.r_max(); }, k.table);
-                             })
-      .def_property_readonly("t_max",
-                             [](const TabulatedKernel& k) {
-                               return std::visit([](const auto& t) { return t.t_max(); }, k.table);
-                             })
-      .def_property_readonly("kernel", [](const TabulatedKernel& k) -> py::object {
-        return std::visit([](const auto& t) -> py::object { return py::cast(t.kernel()); },
-                          k.table);
-      });
+                             [](const TabulatedKernel& k) { return k.table.fallbacks(); })
+      .def_property_readonly("r_max", [](const TabulatedKernel& k) { return k.table.r_max(); })
+      .def_property_readonly("t_max", [](const TabulatedKernel& k) { return k.table.t_max(); })
+      .def_property_readonly(
+          "kernel",
+          [](const TabulatedKernel& k) -> py::object {
+            const AnyKernel& any = k.table.kernel();
+            if (const auto* a = any.target<KolmogorovKernel>()) return py::cast(*a);
+            if (const auto* a = any.target<LatticeKernel>()) return py::cast(*a);
+            if (const auto* a = any.target<SquaredExponentialKernel>()) return py::cast(*a);
+            return py::none();
+          },
+          "the tabulated kernel (None for a registered kernel without Python bindings)");
 
+  const auto table_of = [](const std::string& name, const WindParams& wind, int memory_samples,
+                           const MctsParams& planner, double decision_interval,
+                           double sample_interval) {
+    wind.validate();
+    planner.validate();
+    GpParams gp;
+    gp.memory_samples = memory_samples;
+    gp.validate();
+    detail::require(std::isfinite(decision_interval) && decision_interval > 0.0 &&
+                        decision_interval <= 3600.0,
+                    "decision_interval", decision_interval, "a number of seconds in (0, 3600]");
+    detail::require(std::isfinite(sample_interval) && sample_interval > 0.0 &&
+                        sample_interval <= 3600.0,
+                    "sample_interval", sample_interval, "a number of seconds in (0, 3600]");
+    (void)study::find_kernel(name);
+    py::gil_scoped_release release;
+    return TabulatedKernel{study::kernel_table(
+        name, wind, planning_horizon(planner, decision_interval), memory_samples,
+        sample_interval)};
+  };
   m.def(
       "partial_kernel_table",
-      [](const WindParams& wind, int memory_samples, const MctsParams& planner,
-         double decision_interval, double sample_interval) {
-        BankControlParams timing;
-        timing.decision_interval = decision_interval;
-        py::gil_scoped_release release;
-        return TabulatedKernel{
-            partial_kernel_table(wind, planning_horizon(planner, timing.decision_interval),
-                                 memory_samples, sample_interval)};
+      [table_of](const WindParams& wind, int memory_samples, const MctsParams& planner,
+                 double decision_interval, double sample_interval) {
+        return table_of("kolmogorov", wind, memory_samples, planner, decision_interval,
+                        sample_interval);
       },
       py::arg("wind"), py::arg("memory_samples"), py::arg("planner") = MctsParams{},
       py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,
       "The partial-information glider's kernel table (soaring::partial_kernel_table): the "
       "Kolmogorov kernel over the distances and lags its planner meets.");
+  m.def("kernel_table", table_of, py::arg("kernel"), py::arg("wind"), py::arg("memory_samples"),
+        py::arg("planner") = MctsParams{}, py::arg("decision_interval") = 0.5,
+        py::arg("sample_interval") = 0.5,
+        "The registered kernel `kernel` (soaring.kernel_names()) of the field `wind`, tabulated "
+        "as partial_kernel_table tabulates the Kolmogorov kernel.");
 
   // ---- GpParams ----
   py::class_<GpParams> gpp(m, "GpParams", "Gaussian-process parameters (no units; docs/gaussian_process.md).");

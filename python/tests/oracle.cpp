@@ -23,14 +23,17 @@
 //        -> state (x y z ux uy uz bank cl) after each step
 //   flight dynamics kind n tau_c seed duration gliders playouts depth memory_samples
 //        kind 0 random, 1 full, 2 partial: the study's gliders 0..gliders-1 of one
-//        field seeded `seed`, each keyed (seed, g) -> track<g> (13 doubles per row)
+//        field seeded `seed`, each keyed (seed, g), flown by the catalogue as a
+//        study task flies them -> track<g> (13 doubles per row)
 
 #include <soaring/presets/gliders.hpp>
 #include <soaring/soaring.hpp>
+#include <soaring/study/catalogue.hpp>
 
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <any>
 #include <optional>
 #include <string>
 #include <vector>
@@ -185,42 +188,32 @@ int step(char** argv) {
   return 0;
 }
 
-template <class D>
-int flight_with(const D& dynamics, char** argv) {
+// The study's gliders through the catalogue (the flight of a study task).
+int flight(char** argv) {
+  const int dynamics = static_cast<int>(arg(argv, 2));
   const int kind = static_cast<int>(arg(argv, 3));
   const auto seed = static_cast<std::uint64_t>(arg(argv, 6));
   const WindParams p = wind_params(static_cast<int>(arg(argv, 4)), arg(argv, 5), seed);
   const double duration = arg(argv, 7);
   const int gliders = static_cast<int>(arg(argv, 8));
-  MctsParams planner;
-  planner.playouts = static_cast<int>(arg(argv, 9));
-  planner.depth = static_cast<int>(arg(argv, 10));
-  GpParams gp;
-  gp.memory_samples = static_cast<int>(arg(argv, 11));
+  study::GliderSpec spec;
+  spec.field_seed = spec.planner_seed = seed;
+  spec.planner.playouts = static_cast<int>(arg(argv, 9));
+  spec.planner.depth = static_cast<int>(arg(argv, 10));
+  spec.memory_samples = static_cast<int>(arg(argv, 11));
   FourierWind wind(p);
-  StudyFlightOf<D> flight(wind, dynamics);
-  std::optional<FullPredictor> full;
-  if (kind == 1) {
-    full.emplace(wind, full_information_params(planning_horizon(planner, dynamics.decision_interval())));
-    flight.on_decision([&full](const FourierWind& f) { full->update(f); });
-  }
-  const PartialKernel table = partial_kernel_table(
-      p, planning_horizon(planner, dynamics.decision_interval()), gp.memory_samples);
+  const study::DynamicsModel& model = study::find_dynamics(dynamics == 0 ? "glider" : "sailplane");
+  const std::any d = dynamics == 0 ? std::any(Glider{}) : std::any(Sailplane{});
+  const auto flight = model.flight(wind, d, FlightParams{});
+  const char* names[] = {"random", "full", "partial"};
   for (int g = 0; g < gliders; ++g) {
-    const auto gi = static_cast<std::uint64_t>(g);
-    const auto start = initial_state(dynamics, wind.box_length(), seed, gi);
-    if (kind == 0)
-      flight.add(RandomPilot<D>(dynamics, seed, gi), start);
-    else if (kind == 1)
-      flight.add(FullPilotOf<D>(*full, dynamics, planner, seed, gi), start);
-    else
-      flight.add(PartialPilotOf<D>(PartialPredictor(table, gp), dynamics, planner, seed, gi),
-                 start);
+    spec.glider = static_cast<std::uint64_t>(g);
+    flight->add(study::find_glider_kind(names[kind]), spec, std::any{}, InitialCondition::paper);
   }
-  flight.run(duration);
+  flight->run(duration);
   for (int g = 0; g < gliders; ++g) {
     std::vector<double> v;
-    for (const FlightRow& r : flight.track(static_cast<std::size_t>(g)))
+    for (const FlightRow& r : flight->track(static_cast<std::size_t>(g)))
       v.insert(v.end(), {r.t, r.x, r.y, r.z, r.bank, r.energy, r.drag, r.updraft, r.gust, r.wx,
                          r.wy, r.wz, r.lift});
     print("track" + std::to_string(g), v);
@@ -228,10 +221,6 @@ int flight_with(const D& dynamics, char** argv) {
   return 0;
 }
 
-int flight(char** argv) {
-  if (static_cast<int>(arg(argv, 2)) == 0) return flight_with(Glider{}, argv);
-  return flight_with(Sailplane{}, argv);
-}
 
 }  // namespace
 

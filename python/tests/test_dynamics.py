@@ -98,12 +98,14 @@ def test_dynamics_parameter_errors():
         f.add("random", nan_state, 1, 0)
     with pytest.raises(ValueError, match="kind"):
         f.add("clever", soaring.initial_state(g, 50.0, 1, 0), 1, 0)
-    with pytest.raises(ValueError, match="Flight.add start: expected a GliderState"):
+    with pytest.raises(ValueError, match="start = a state of another model"):
         f.add("random", soaring.SailplaneState(), 1, 0)
     with pytest.raises(ValueError, match="Flight wind: expected a FourierWind"):
         soaring.Flight(soaring.WindParams(), g)
-    with pytest.raises(ValueError, match="Flight dynamics"):
-        soaring.Flight(soaring.FourierWind(soaring.WindParams(n=8)), "glider")
+    with pytest.raises(ValueError, match="dynamics = balloon"):
+        soaring.Flight(soaring.FourierWind(soaring.WindParams(n=8)), "balloon")
+    with pytest.raises(ValueError, match="Flight dynamics: expected a Glider, a Sailplane or"):
+        soaring.Flight(soaring.FourierWind(soaring.WindParams(n=8)), 3.0)
 
 
 @pytest.mark.parametrize("dynamics,kind", [(0, 0), (0, 1), (0, 2), (1, 2), (1, 0)])

@@ -70,7 +70,9 @@ def test_table_and_kernel_errors():
     with pytest.raises(ValueError, match="SquaredExponentialKernel.length"):
         soaring.SquaredExponentialKernel(length=0.0)
     with pytest.raises(ValueError, match="TabulatedKernel kernel"):
-        soaring.TabulatedKernel(soaring.SquaredExponentialKernel(), 10.0, 10.0)
+        soaring.TabulatedKernel(soaring.GpParams(), 10.0, 10.0)
+    with pytest.raises(ValueError, match="kernel"):
+        soaring.kernel_table("von-karman-x", soaring.WindParams(n=8), 10)
     with pytest.raises(ValueError, match="KolmogorovKernel::evaluate_grid r"):
         k.evaluate_grid([math.inf], [0.0])
 

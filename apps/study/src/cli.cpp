@@ -46,17 +46,6 @@ constexpr int exit_stopped = 3;
 // Text helpers.
 // ---------------------------------------------------------------------------
 
-// The registered glider kinds, one line each, for --help.
-std::string kinds_text() {
-  std::string s = "Glider kinds (--kinds; a kind with memory is flown once per --memory):\n";
-  for (const std::string& name : glider_kind_names()) {
-    const GliderKind& k = find_glider_kind(name);
-    s += "  " + name + std::string(name.size() < 16 ? 16 - name.size() : 1, ' ') +
-         k.description + "\n";
-  }
-  return s;
-}
-
 // The median of a non-empty list (the mean of the middle two for an even
 // count).
 double median(std::vector<double> v) {
@@ -117,7 +106,7 @@ std::string footer_text() {
          "  <out>/tasks/runs.log         task, rank, wall_s of every task run\n"
          "Task ids: tau64_partial_tm10_f0, frozen_random_f3, ... A task is finished when its\n"
          "<id>.csv exists; --resume reruns only unfinished tasks.\n" +
-         kinds_text();
+         catalogue_text();
 }
 
 // The values of the keys as CLI11 reads them; a key counts only if it was
@@ -126,7 +115,7 @@ std::string footer_text() {
 // integer's range by name.
 struct Keys {
   std::string preset = "paper";
-  std::string dynamics;
+  std::string dynamics, kernel;
   double sailplane_cd0 = 0, sailplane_k = 0, wing_loading = 0;
   std::vector<std::string> tau_c, memory_s, kinds;
   std::string fields, gliders, n, playouts, depth, threads, batch, seed, planner_seed, stop_after;
@@ -149,10 +138,10 @@ void add_dynamics_keys(CLI::App& app, Keys& k) {
                  "10 m/s level start, g = 10 m/s^2) or reference (the authors' code: 1 s "
                  "decisions, depth 12, 1000 playouts, random bank and steady-glide start, "
                  "l_c = 10 m, g = 9.80665 m/s^2); both sigma = 1 m/s");
-  app.add_option(
-      "--dynamics", k.dynamics,
-      "the aircraft model: glider (default; the paper's, c_L = 1, c_D = 1/15, ~10 m/s) or "
-      "sailplane (parabolic polar, bank and c_L control, ~20-30 m/s; docs/dynamics.md)");
+  app.add_option("--dynamics", k.dynamics,
+                 "the aircraft model: glider (default; the paper's, c_L = 1, c_D = 1/15, "
+                 "~10 m/s), sailplane (parabolic polar, bank and c_L control, ~20-30 m/s; "
+                 "docs/dynamics.md) or another registered model (listed below)");
   app.add_option("--sailplane-cd0", k.sailplane_cd0,
                  "sailplane zero-lift drag coefficient c_D0 (default 0.00947 = "
                  "1/(6400 x 0.0165): best glide 40 with the default k; it does "
@@ -174,6 +163,9 @@ void add_sweep_keys(CLI::App& app, Keys& k) {
                  "partial-information memories t_m [s] (M = t_m / 0.5 s samples, "
                  "an integer; default 2,5,10,15,20,25)")
       ->delimiter(',');
+  app.add_option("--kernel", k.kernel,
+                 "the partial kind's prior: kolmogorov (default; the paper's), lattice, "
+                 "squared-exponential or another registered kernel (listed below)");
   app.add_option("--kinds", k.kinds,
                  "glider kinds, comma-separated, in table order (default random,partial,full;"
                  " the kinds are listed below)")
@@ -348,7 +340,9 @@ long long count_key(const std::string& key, const std::string& text, long long l
 void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& config) {
   const auto given = [&](const char* flag) { return app.count(flag) > 0; };
   if (given("--dynamics"))
-    config.dynamics = parse_dynamics(k.dynamics);
+    config.dynamics = find_dynamics(detail::study::trim(k.dynamics)).name;
+  if (given("--kernel"))
+    config.kernel = find_kernel(detail::study::trim(k.kernel)).name;
   if (given("--sailplane-cd0"))
     config.sailplane.zero_lift_drag = k.sailplane_cd0;
   if (given("--sailplane-k"))

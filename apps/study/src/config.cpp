@@ -14,7 +14,7 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/predict/gaussian_process.hpp"
 #include "soaring/presets/gliders.hpp"
-#include "soaring/study/kinds.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/run.hpp"
 #include "soaring/study/text.hpp"
 
@@ -38,19 +38,6 @@ std::string kinds_allowed() {
 }
 
 }  // namespace
-
-std::string_view dynamics_name(DynamicsKind d) noexcept {
-  return d == DynamicsKind::sailplane ? "sailplane" : "glider";
-}
-
-DynamicsKind parse_dynamics(std::string_view s) {
-  const std::string t = detail::study::trim(s);
-  if (t == "glider")
-    return DynamicsKind::glider;
-  if (t == "sailplane")
-    return DynamicsKind::sailplane;
-  detail::throw_invalid("dynamics", t.empty() ? std::string("\"\"") : t, "glider or sailplane");
-}
 
 MctsChoice parse_choice(std::string_view s) {
   const std::string t = detail::study::trim(s);
@@ -299,8 +286,12 @@ void StudyConfig::validate() const {
               detail::study::bytes_text(result_bytes()) + " of per-glider results)",
           "a run whose results fit in half this machine's memory (" +
               detail::study::bytes_text(budget) + ")");
-  require(dynamics == DynamicsKind::glider || dynamics == DynamicsKind::sailplane, "dynamics",
-          static_cast<int>(dynamics), "glider or sailplane");
+  const DynamicsModel& model = find_dynamics(dynamics);
+  for (const std::string& k : kinds)
+    require(find_glider_kind(k).flies(model.type), "kinds", k,
+            "kinds compiled for the dynamics model " + dynamics +
+                " (register_dynamics<M, K>() or register_glider_kind<K, D>())");
+  (void)find_kernel(kernel);
   require(std::isfinite(sailplane.zero_lift_drag) && sailplane.zero_lift_drag > 0.0,
           "sailplane-cd0", sailplane.zero_lift_drag, "a finite number > 0 (c_D0)");
   require(std::isfinite(sailplane.induced_drag_factor) && sailplane.induced_drag_factor >= 0.0,
@@ -322,8 +313,7 @@ void StudyConfig::validate() const {
                   "): a longer tau-c or a smaller n");
     }
   glider.validate();
-  if (dynamics == DynamicsKind::sailplane)
-    sailplane_params().validate();
+  (void)model.make(*this);  // the model's own checks (the Sailplane's polar, ...)
   planner.validate();
   flight.validate(glider.dt);
   wind(tau_c.front(), 0).validate();

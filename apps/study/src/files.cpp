@@ -13,6 +13,7 @@
 
 #include "soaring/core/errors.hpp"
 #include "soaring/io/csv.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/text.hpp"
 
 namespace soaring::study {
@@ -193,13 +194,13 @@ std::string to_toml(const StudyConfig& c) {
   std::string wind_keys;
   if (c.field_update != FieldUpdate::exact)
     wind_keys = "field-update = \"" + std::string(field_update_name(c.field_update)) + "\"\n";
-  std::string sailplane_keys;
-  if (c.dynamics == DynamicsKind::sailplane)
-    sailplane_keys = "dynamics = \"sailplane\"\nsailplane-cd0 = " +
-                     detail::study::shortest(c.sailplane.zero_lift_drag) + "\nsailplane-k = " +
-                     detail::study::shortest(c.sailplane.induced_drag_factor) +
-                     "\nwing-loading = " + detail::study::shortest(c.sailplane.wing_loading) +
-                     "\n";
+  // The dynamics model and its keys only when not the glider, the kernel
+  // only when not Kolmogorov's (the same reason).
+  std::string dynamics_keys;
+  if (c.dynamics != "glider")
+    dynamics_keys = "dynamics = \"" + c.dynamics + "\"\n" + find_dynamics(c.dynamics).config_keys(c);
+  if (c.kernel != "kolmogorov")
+    planner_keys += "kernel = \"" + c.kernel + "\"\n";
   s << "# soaring study: the effective configuration of this run (SI units).\n"
     << "# Rerun or extend it with: study --config config.toml --out <dir>\n"
     << "preset = \"" << c.preset << "\"\n"
@@ -217,7 +218,7 @@ std::string to_toml(const StudyConfig& c) {
     << "depth = " << c.planner.depth << "\n"
     << "seed = " << c.seed << "\n"
     << "record-interval = " << detail::study::shortest(c.flight.record_interval) << "\n"
-    << planner_keys << wind_keys << sailplane_keys
+    << planner_keys << wind_keys << dynamics_keys
     << "# from the preset: decision interval "
     << detail::study::shortest(c.glider.decision_interval) << " s, dt "
     << detail::study::shortest(c.glider.dt) << " s, sample interval "

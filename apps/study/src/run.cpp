@@ -3,6 +3,7 @@
 #include "soaring/study/run.hpp"
 
 #include <algorithm>
+#include <any>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -15,7 +16,6 @@
 #include "soaring/core/errors.hpp"
 #include "soaring/sim/statistics.hpp"
 #include "soaring/study/files.hpp"
-#include "soaring/study/kinds.hpp"
 #include "soaring/wind/fourier_wind.hpp"
 
 namespace soaring::study {
@@ -51,50 +51,44 @@ GliderResult glider_result(std::span<const FlightRow> rows, double t0, double t1
   return g;
 }
 
-namespace {
+GliderSpec glider_spec(const StudyConfig& config, const Task& task, std::uint64_t g) {
+  GliderSpec spec;
+  spec.glider = g;
+  spec.field_seed = field_seed(config.seed, static_cast<std::uint64_t>(task.field));
+  spec.planner_seed = config.planner_seed
+                          ? field_seed(*config.planner_seed, static_cast<std::uint64_t>(task.field))
+                          : spec.field_seed;
+  spec.planner = config.planner;
+  spec.tree_policy = config.tree_policy;
+  spec.segment_map = config.segment_map;
+  spec.memory_samples = task.configuration.memory_samples;
+  spec.kernel = config.kernel;
+  spec.sample_interval = config.flight.sample_interval;
+  return spec;
+}
 
-// run_task with the dynamics model D (every glider of the task flies it).
-template <Dynamics D>
-TaskResult run_task_with(const StudyConfig& config, const Task& task, const D& dynamics,
-                         void (*build)(const GliderKind&, TaskGliders<D>&)) {
+TaskResult run_task(const StudyConfig& config, const Task& task) {
   const auto started = std::chrono::steady_clock::now();
   const StudyConfiguration& conf = task.configuration;
   const GliderKind& kind = find_glider_kind(conf.kind);
+  const DynamicsModel& model = find_dynamics(config.dynamics);
   const std::uint64_t fs = field_seed(config.seed, static_cast<std::uint64_t>(task.field));
-  const WindParams wp = config.wind(conf.tau_c, fs);
-  FourierWind wind(wp);
-  // Declared before the flight: what the kind holds (tables, shared
-  // predictors) outlives the pilots that refer to it.
-  std::vector<std::shared_ptr<void>> held;
-  TaskFlight<D> flight(wind, dynamics, config.flight);
-  TaskGliders<D> gliders(config, task, wp, wind, dynamics, flight, held);
-  build(kind, gliders);
-  detail::require(gliders.added() == config.gliders, "kinds", conf.kind,
-                  "a kind that adds the task's " + std::to_string(config.gliders) +
-                      " gliders (it added " + std::to_string(gliders.added()) + ")");
-  flight.run(config.duration);
+  FourierWind wind(config.wind(conf.tau_c, fs));
+  const std::unique_ptr<AnyFlight> flight = model.flight(wind, model.make(config), config.flight);
+  for (int g = 0; g < config.gliders; ++g)
+    flight->add(kind, glider_spec(config, task, static_cast<std::uint64_t>(g)), std::any{},
+                config.initial);
+  flight->run(config.duration);
   TaskResult r;
   r.task = task;
-  for (std::size_t i = 0; i < flight.size(); ++i) {
-    const auto rows = flight.track(i);
+  for (std::size_t i = 0; i < flight->size(); ++i) {
+    const auto rows = flight->track(i);
     r.tracks.emplace_back(rows.begin(), rows.end());
     r.gliders.push_back(glider_result(rows, config.t0, config.t1, config.flight.record_interval,
                                       static_cast<int>(i)));
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
-}
-
-}  // namespace
-
-TaskResult run_task(const StudyConfig& config, const Task& task) {
-  if (config.dynamics == DynamicsKind::sailplane)
-    return run_task_with(config, task, Sailplane(config.sailplane_params()),
-                         +[](const GliderKind& k, TaskGliders<Sailplane>& t) {
-                           k.build_sailplane(t);
-                         });
-  return run_task_with(config, task, Glider(config.glider),
-                       +[](const GliderKind& k, TaskGliders<Glider>& t) { k.build_glider(t); });
 }
 
 RunProjection project_run(const StudyConfig& config, double calibration_seconds) {

@@ -12,7 +12,7 @@
 #include "soaring/dynamics/sailplane.hpp"
 #include "soaring/io/csv.hpp"
 #include "soaring/study/files.hpp"
-#include "soaring/study/kinds.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/text.hpp"
 
 namespace soaring::study {
@@ -24,16 +24,8 @@ constexpr std::string_view upper_bound_kind = "full";
 }  // namespace
 
 double glide_climb(const StudyConfig& c) {
-  if (c.dynamics == DynamicsKind::sailplane) {
-    const Sailplane sailplane(c.sailplane_params());
-    return sailplane.steady_glide_velocity(sailplane.start_lift_coefficient(), 0.0).z *
-           sailplane.scales().velocity;
-  }
-  // c_L V^2 and c_D V^2 balance gravity (1): V^2 = 1 / |(c_L, c_D)|, and the
-  // glide angle has sin(gamma) = c_D / |(c_L, c_D)|.
-  const double cl = c.glider.lift_coefficient, cd = c.glider.drag_coefficient;
-  const double h = std::hypot(cl, cd);
-  return -std::sqrt(1.0 / h) * (cd / h) * c.glider.scales.velocity;
+  const DynamicsModel& m = find_dynamics(c.dynamics);
+  return m.glide_climb(m.make(c));
 }
 
 double efficiency(double c, double c_min, double c_max) noexcept {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "soaring/core/random.hpp"
-#include "soaring/study/kinds.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/text.hpp"
 
 namespace soaring::study {

@@ -6,6 +6,8 @@
 
 #include <doctest/doctest.h>
 
+#include <typeindex>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -764,23 +766,24 @@ TEST_CASE("study run_task: results do not depend on the thread count") {
 #endif
 }
 
-TEST_CASE("study dynamics: the key selects glider or sailplane; an unknown value is named") {
-  CHECK(parse_dynamics("glider") == DynamicsKind::glider);
-  CHECK(parse_dynamics(" sailplane ") == DynamicsKind::sailplane);
+TEST_CASE("study dynamics: the key selects a registered model; an unknown value is named") {
+  CHECK(find_dynamics("glider").type == std::type_index(typeid(Glider)));
+  CHECK(find_dynamics("sailplane").type == std::type_index(typeid(Sailplane)));
+  CHECK(find_dynamics(std::type_index(typeid(Sailplane)))->name == "sailplane");
   try {
-    (void)parse_dynamics("balloon");
+    (void)find_dynamics("balloon");
     FAIL("no exception");
   } catch (const soaring::invalid_argument& e) {
     CHECK(e.parameter() == "dynamics");
     const std::string what = e.what();
     CHECK(what.find("balloon") != std::string::npos);
-    CHECK(what.find("glider or sailplane") != std::string::npos);
+    CHECK(what.find("glider, sailplane") != std::string::npos);
   }
   StudyConfig c = tiny();
-  CHECK(c.dynamics == DynamicsKind::glider);  // the default
+  CHECK(c.dynamics == "glider");  // the default
   // A glider run's config.toml has no dynamics keys (as before the key).
   CHECK(to_toml(c).find("dynamics") == std::string::npos);
-  c.dynamics = DynamicsKind::sailplane;
+  c.dynamics = "sailplane";
   c.sailplane.wing_loading = 40.0;
   CHECK(rejected_key(c) == "");
   const std::string toml = to_toml(c);
@@ -790,7 +793,7 @@ TEST_CASE("study dynamics: the key selects glider or sailplane; an unknown value
   // The sailplane flies with the preset's timing.
   const StudyConfig r = [] {
     StudyConfig x = StudyConfig::reference();
-    x.dynamics = DynamicsKind::sailplane;
+    x.dynamics = "sailplane";
     return x;
   }();
   CHECK(r.sailplane_params().decision_interval == 1.0);
@@ -1050,7 +1053,7 @@ TEST_CASE("study run_task flies the configured dynamics") {
   c.validate();
   const Task task = tasks(c).front();
   const TaskResult g = run_task(c, task);
-  c.dynamics = DynamicsKind::sailplane;
+  c.dynamics = "sailplane";
   c.validate();
   const TaskResult s = run_task(c, task);
   REQUIRE(g.tracks.size() == s.tracks.size());

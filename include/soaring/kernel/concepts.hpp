@@ -27,6 +27,7 @@
 //   |                                | std::span<double> of rs.size() * ts.size()    |
 
 #include <concepts>
+#include <cstddef>
 #include <span>
 
 namespace soaring {
@@ -42,5 +43,19 @@ concept GridKernel = Kernel<K> && requires(const K k, std::span<const double> rs
                                            std::span<const double> ts, std::span<double> out) {
   k.evaluate_grid(rs, ts, out);
 };
+
+// out[i * ts.size() + j] = k(rs[i], ts[j]), by the kernel's grid evaluator
+// when it has one (GridKernel), else point by point.
+template <Kernel K>
+void evaluate_on_grid(const K& k, std::span<const double> rs, std::span<const double> ts,
+                      std::span<double> out) {
+  if constexpr (GridKernel<K>) {
+    k.evaluate_grid(rs, ts, out);
+  } else {
+    for (std::size_t i = 0; i < rs.size(); ++i)
+      for (std::size_t j = 0; j < ts.size(); ++j)
+        out[i * ts.size() + j] = static_cast<double>(k(rs[i], ts[j]));
+  }
+}
 
 }  // namespace soaring

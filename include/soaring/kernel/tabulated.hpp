@@ -297,17 +297,10 @@ class Tabulated {
            12.0;
   }
 
-  // out[i * ts.size() + l] = k(rs[i], ts[l]), by the kernel's grid evaluator
-  // when it has one.
+  // out[i * ts.size() + l] = k(rs[i], ts[l]) (evaluate_on_grid).
   static void evaluate(const K& k, std::span<const double> rs, std::span<const double> ts,
                        std::span<double> out) {
-    if constexpr (GridKernel<K>) {
-      k.evaluate_grid(rs, ts, out);
-    } else {
-      for (std::size_t i = 0; i < rs.size(); ++i)
-        for (std::size_t l = 0; l < ts.size(); ++l)
-          out[i * ts.size() + l] = static_cast<double>(k(rs[i], ts[l]));
-    }
+    evaluate_on_grid(k, rs, ts, out);
   }
 
   void build(Shared& s) {

@@ -21,7 +21,7 @@
 //
 // soaring::study::cli(argc, argv) is the whole program: apps/study/main.cpp
 // calls it, and so can a program that registers glider kinds of its own
-// first (soaring/study/kinds.hpp; docs/reproducing.md#adding-a-glider-kind).
+// first (soaring/study/catalogue.hpp; docs/concepts.md#the-catalogue).
 // It is defined in apps/study/src/cli.cpp, compiled into each program: MPI
 // is used when that program's target defines SOARING_HAVE_MPI (study_mpi).
 // With `messages` given, the program's messages (configuration errors, a

@@ -21,13 +21,6 @@
 
 namespace soaring::study {
 
-// The aircraft model every glider of a study flies (key "dynamics").
-enum class DynamicsKind { glider, sailplane };
-
-[[nodiscard]] std::string_view dynamics_name(DynamicsKind d) noexcept;
-// Parses "glider" or "sailplane"; throws naming "dynamics".
-[[nodiscard]] DynamicsKind parse_dynamics(std::string_view s);
-
 // Parses "best-mean" or "most-visited" (key choice).
 [[nodiscard]] MctsChoice parse_choice(std::string_view s);
 [[nodiscard]] std::string_view choice_name(MctsChoice c) noexcept;
@@ -87,7 +80,7 @@ decltype(auto) with_segment_policy(bool segment_map, double wind_grid, F&& f) {
 [[nodiscard]] std::vector<double> parse_number_list(std::span<const std::string> items,
                                                     std::string_view key, bool allow_frozen);
 // Glider kinds, comma-separated in any item; each must be registered
-// (soaring/study/kinds.hpp), else throws naming "kinds".
+// (soaring/study/catalogue.hpp), else throws naming "kinds".
 [[nodiscard]] std::vector<std::string> parse_kind_list(std::span<const std::string> items);
 
 // Every setting of a study, SI units. Start from a preset
@@ -97,7 +90,7 @@ struct StudyConfig {
   std::string preset = "paper";
   std::vector<double> tau_c{16.0, 32.0, 64.0, 128.0, WindParams::frozen};  // tau-c [s]
   std::vector<double> memory_s{2.0, 5.0, 10.0, 15.0, 20.0, 25.0};          // memory: t_m [s]
-  // Registered glider kinds (soaring/study/kinds.hpp), in table order.
+  // Registered glider kinds (soaring/study/catalogue.hpp), in table order.
   std::vector<std::string> kinds{"random", "partial", "full"};
   int fields = 10;          // independent wind fields per configuration
   int gliders = 20;         // gliders per field
@@ -119,7 +112,11 @@ struct StudyConfig {
   // task of 10 gliders x 500 s). false: only the per-glider results, for
   // large sweeps whose files are kept (the rates and the fit are the same).
   bool series = true;
-  DynamicsKind dynamics = DynamicsKind::glider;  // key dynamics
+  // Key dynamics: the registered dynamics model every glider flies
+  // (soaring/study/catalogue.hpp).
+  std::string dynamics = "glider";
+  // Key kernel: the registered kernel of the partial kind's Gaussian process.
+  std::string kernel = "kolmogorov";
   // Key field-update: the wind's mode update over each field step (exact
   // Ornstein-Uhlenbeck, or the reference code's Euler-Maruyama step;
   // docs/wind.md#field-updates).

@@ -1,6 +1,6 @@
 #pragma once
 // Flying the study's tasks: run_task flies one field with the task's G
-// gliders (built by the task's glider kind, soaring/study/kinds.hpp) and
+// gliders (added by the task's glider kind, soaring/study/catalogue.hpp) and
 // reduces each glider's track to its climb rate and energy components;
 // project_run estimates what a whole run would take on this machine.
 
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "soaring/sim/flight.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/config.hpp"
 #include "soaring/study/tasks.hpp"
 
@@ -40,9 +41,14 @@ struct TaskResult {
 [[nodiscard]] GliderResult glider_result(std::span<const FlightRow> rows, double t0, double t1,
                                          double record_interval, int glider);
 
+// The settings of glider g of a task: its seeds (field_seed(seed, field);
+// planner-seed's, if set), the planner keys, the memory of the task's
+// configuration and the key kernel.
+[[nodiscard]] GliderSpec glider_spec(const StudyConfig& config, const Task& task,
+                                     std::uint64_t g);
+
 // Flies one task: one field (seed field_seed(config.seed, task.field)) with
-// the task's G gliders of one kind, all of the configured dynamics (Glider
-// or Sailplane).
+// the task's G gliders of one kind, all of the configured dynamics model.
 [[nodiscard]] TaskResult run_task(const StudyConfig& config, const Task& task);
 
 // What a run would take (the study program's --dry-run), from a short

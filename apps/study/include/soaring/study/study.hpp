@@ -5,7 +5,8 @@
 // gliders each.
 //
 //   config.hpp   StudyConfig: every setting (SI), presets, validate();
-//   kinds.hpp    the glider kinds and their registry;
+//   catalogue.hpp  the glider kinds, dynamics models and kernels, registered
+//                once (builtin_kinds.hpp: the built-in kinds);
 //   tasks.hpp    configurations and tasks, with stable ids and seeds;
 //   run.hpp      run_task (one field, G gliders), project_run (--dry-run);
 //   files.hpp    the task files, config.toml, the resume logic;
@@ -17,7 +18,7 @@
 
 #include "soaring/study/config.hpp"
 #include "soaring/study/files.hpp"
-#include "soaring/study/kinds.hpp"
+#include "soaring/study/catalogue.hpp"
 #include "soaring/study/run.hpp"
 #include "soaring/study/summary.hpp"
 #include "soaring/study/tasks.hpp"
