@@ -24,11 +24,17 @@ namespace {
 
 using Table = soaring::Tabulated<soaring::KolmogorovKernel>;
 using Gp = soaring::GaussianProcess<Table>;
+// The catalogue's predictor (the study's partial glider): the same table
+// behind AnyKernel.
+using AnyTable = soaring::Tabulated<soaring::AnyKernel>;
+using AnyGp = soaring::GaussianProcess<AnyTable>;
 
 struct Scene {
   soaring::FourierWind wind;
   Table table;
   Gp gp;
+  AnyTable any_table;
+  AnyGp any_gp;
   soaring::GliderState state;
   double t = 0.0;
 };
@@ -39,18 +45,22 @@ const Scene& scene() {
     p.seed = 11;
     soaring::FourierWind wind(p);
     Table table(soaring::KolmogorovKernel(p), 60.0, 40.0);
+    AnyTable any_table(soaring::AnyKernel(soaring::KolmogorovKernel(p)), 60.0, 40.0);
     soaring::GpParams gp_params;  // M = 50
     Gp gp(table, gp_params);
+    AnyGp any_gp(any_table, gp_params);
     soaring::GliderState s{{10.0, 20.0, 25.0}, {1.0, 0.0, 0.0}, 0.0};
     double t = 0.0;
     for (int k = 0; k < 50; ++k) {
       gp.observe(t, s.position, wind.velocity(s.position));
+      any_gp.observe(t, s.position, wind.velocity(s.position));
       s.position += s.velocity * 0.5;
       t += 0.5;
     }
     s.position -= s.velocity * 0.5;  // the glider is where it took the last sample
     t -= 0.5;
-    return Scene{std::move(wind), std::move(table), std::move(gp), s, t};
+    return Scene{std::move(wind), std::move(table), std::move(gp), std::move(any_table),
+                 std::move(any_gp), s, t};
   }();
   return s;
 }
@@ -78,6 +88,16 @@ void BM_MctsDecisionGp(benchmark::State& state) {
   run_decisions(state, scene().gp, p);
 }
 BENCHMARK(BM_MctsDecisionGp)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// The same decision with the catalogue's GaussianProcess<Tabulated<AnyKernel>>
+// (the study's partial glider since the catalogue): the erased kernel is
+// called only outside the table, so this should time as BM_MctsDecisionGp.
+void BM_MctsDecisionGpAnyKernel(benchmark::State& state) {
+  soaring::MctsParams p;
+  p.playouts = static_cast<int>(state.range(0));
+  run_decisions(state, scene().any_gp, p);
+}
+BENCHMARK(BM_MctsDecisionGpAnyKernel)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 // Fine planning (10 RK4 steps per segment, the GP at every stage), the
 // reference the coarse default is measured against (docs/planning.md).

@@ -87,6 +87,9 @@ add_library(soaring_python_objects OBJECT
   src/study.cpp
   ${SOARING_STUDY_SOURCES} ${SOARING_STUDY_CLI_SOURCES})
 target_include_directories(soaring_python_objects PRIVATE "${SOARING_STUDY_INCLUDE_DIR}")
+# The interpreter named when NumPy cannot be imported (module.cpp).
+target_compile_definitions(soaring_python_objects PRIVATE
+  "SOARING_PYTHON_BUILT_FOR=\"${Python3_EXECUTABLE} (Python ${Python3_VERSION}, NumPy ${_soaring_numpy_version})\"")
 target_link_libraries(soaring_python_objects PRIVATE pybind11::module soaring::soaring CLI11::CLI11
   soaring_dev_flags)
 target_compile_options(soaring_python_objects PRIVATE

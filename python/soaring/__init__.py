@@ -108,6 +108,9 @@ def fly(wind, kinds=KINDS, gliders=2, duration=100.0, *, dynamics=None, planner=
             raise ValueError(f"fly kinds: unknown kind {k!r} (allowed: {', '.join(registered)})")
     if isinstance(gliders, bool) or not isinstance(gliders, int) or not 1 <= gliders <= 100000:
         raise ValueError(f"fly gliders: expected an integer in [1, 100000], got {gliders!r}")
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
+            or not 0 <= duration <= 1e6:
+        raise ValueError(f"fly duration: expected seconds in [0, 1e6], got {duration!r}")
     field = wind if isinstance(wind, FourierWind) else FourierWind(wind)
     dynamics = Glider() if dynamics is None else dynamics
     planner = MctsParams() if planner is None else planner

@@ -84,6 +84,24 @@ __all__ = [
 ]
 
 
+# The longest episode (s): the flight keeps every row and, for the
+# environment's baselines, every sample of an episode (~200 bytes a second
+# per glider: 0.2 GB per glider at the cap).
+MAX_EPISODE_SECONDS = 1e6
+
+
+def _spec(env_id, entry_point, max_episode_steps, kwargs):
+    """The environment's spec: gymnasium's EnvSpec if gymnasium is importable,
+    else an object with the same fields (id, entry_point, max_episode_steps,
+    kwargs)."""
+    if _gym is not None:  # pragma: no cover - depends on the machine
+        return _gym.envs.registration.EnvSpec(id=env_id, entry_point=entry_point,
+                                              max_episode_steps=max_episode_steps, kwargs=kwargs)
+    import types
+    return types.SimpleNamespace(id=env_id, entry_point=entry_point,
+                                 max_episode_steps=max_episode_steps, kwargs=dict(kwargs))
+
+
 def observation_names(history=8, gp_points=0):
     """The names of the observation's entries, in order."""
     names = ["u_x", "u_y", "u_z", "bank_deg", "lift_coefficient", "airspeed"]
@@ -135,9 +153,11 @@ class _Core:
             initial=initial)
         interval = self.core.decision_interval
         steps = episode_seconds / interval
-        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9):
+        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9
+                and episode_seconds <= MAX_EPISODE_SECONDS):
             raise ValueError(
-                f"episode_seconds: expected a positive multiple of the decision interval {interval} s, got {episode_seconds}")
+                f"episode_seconds: expected a positive multiple of the decision interval {interval} s, "
+                f"at most {MAX_EPISODE_SECONDS:g} s, got {episode_seconds}")
         self.episode_seconds = float(episode_seconds)
         self.episode_steps = int(round(steps))
         self.observation_names = observation_names(self.history, len(gp))
@@ -211,17 +231,6 @@ class _Core:
         self._steps = 0
 
     def _moves_of(self, actions):
-        actions = np.asarray(actions)
-        if actions.shape != (self.num_gliders,) or not np.issubdtype(actions.dtype, np.integer):
-            if actions.shape == (self.num_gliders,) and np.issubdtype(actions.dtype, np.floating) \
-                    and np.all(actions == np.round(actions)):
-                actions = actions.astype(np.int64)
-            else:
-                raise ValueError(
-                    f"step action: expected {'an integer' if self.num_gliders == 1 else f'{self.num_gliders} integers'} "
-                    f"in 0..{self._moves - 1}, got {actions!r}")
-        if np.any(actions < 0) or np.any(actions >= self._moves):
-            raise ValueError(f"step action: expected integers in 0..{self._moves - 1}, got {actions!r}")
         return [int(a) + self.move_offset for a in actions]
 
     def _step_core(self, actions):
@@ -279,6 +288,8 @@ class SoaringEnv(_Core, _EnvBase):
         if kwargs.get("num_gliders", 1) != 1:
             raise ValueError("SoaringEnv flies one glider; use SoaringVectorEnv for several")
         _Core.__init__(self, **kwargs)
+        self.spec = _spec("soaring/Soaring-v0", "soaring.env:SoaringEnv", self.episode_steps,
+                          kwargs)
         self.action_space = _Discrete(self._moves)
         n = len(self.observation_names)
         self.observation_space = _Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
@@ -290,7 +301,11 @@ class SoaringEnv(_Core, _EnvBase):
         return self._obs(), self._scalar_info(info)
 
     def step(self, action):
-        reward, truncated = self._step_core([action] if np.ndim(action) == 0 else action)
+        # The actions step() takes are those action_space.contains() holds.
+        if not self.action_space.contains(action):
+            raise ValueError(f"step action: expected an element of {self.action_space!r} (an "
+                             f"integer in 0..{self._moves - 1}), got {action!r}")
+        reward, truncated = self._step_core([int(action)])
         info = self._scalar_info(self._info())
         info["glider"] = self.glider_ids[0]
         return self._obs(), float(reward[0]), False, bool(truncated), info
@@ -312,16 +327,28 @@ class SoaringVectorEnv(_Core):
     ``reset(seed=None, options=None) -> obs (G, D), info``; ``options``
     ``{"field": k, "gliders": [g, ...]}``, otherwise the field and G distinct
     gliders are drawn. ``step(actions (G,)) -> obs, rewards (G,), terminated
-    (G,), truncated (G,), info``; all gliders end their episode together
-    (call reset() after it). ``single_action_space`` and
+    (G,), truncated (G,), info``; all gliders end their episode together.
+    ``autoreset_mode="next_step"`` (the default, gymnasium's): the step after
+    the end resets the batch (a new field and gliders drawn from the
+    environment's generator), ignores its actions and returns the first
+    observation with zero rewards and no flags; ``"disabled"``: call reset()
+    after the end. ``spec`` is the environment's EnvSpec (gymnasium's if it
+    is importable). ``single_action_space`` and
     ``single_observation_space`` are one glider's, ``action_space`` and
     ``observation_space`` the batch's (``MultiDiscrete``: for the Glider,
     every entry in 0..2, as gymnasium's vector environments batch Discrete).
     Other keyword arguments as SoaringEnv.
     """
 
-    def __init__(self, num_gliders=4, **kwargs):
+    def __init__(self, num_gliders=4, autoreset_mode="next_step", **kwargs):
+        if autoreset_mode not in ("next_step", "disabled"):
+            raise ValueError(f"autoreset_mode: expected 'next_step' or 'disabled', got {autoreset_mode!r}")
         _Core.__init__(self, num_gliders=num_gliders, **kwargs)
+        self.autoreset_mode = autoreset_mode
+        self._autoreset = False
+        self.spec = _spec("soaring/SoaringVector-v0", "soaring.env:SoaringVectorEnv",
+                          self.episode_steps, dict(kwargs, num_gliders=num_gliders,
+                                                   autoreset_mode=autoreset_mode))
         n = len(self.observation_names)
         self.single_action_space = _Discrete(self._moves)
         self.single_observation_space = _Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
@@ -334,12 +361,26 @@ class SoaringVectorEnv(_Core):
 
     def reset(self, *, seed=None, options=None):
         self._reset_core(seed, options)
+        self._autoreset = False
         info = self._info()
         info["gliders"] = list(self.glider_ids)
         return self.core.observation().astype(np.float32), info
 
     def step(self, actions):
-        reward, truncated = self._step_core(actions)
+        if not self.action_space.contains(actions):
+            raise ValueError(f"step actions: expected an element of {self.action_space!r} ("
+                             f"{self.num_gliders} integers in 0..{self._moves - 1}), got {actions!r}")
+        g = self.num_gliders
+        if self._autoreset:
+            # Next-step autoreset (gymnasium's default for vector
+            # environments): the step after the episode's end resets (a new
+            # field and gliders from the environment's generator), ignores
+            # the actions and returns the first observation, zero rewards and
+            # no flags.
+            obs, info = self.reset()
+            return obs, np.zeros(g), np.zeros(g, dtype=bool), np.zeros(g, dtype=bool), info
+        reward, truncated = self._step_core(np.asarray(actions))
+        self._autoreset = bool(truncated) and self.autoreset_mode == "next_step"
         info = self._info()
         info["gliders"] = list(self.glider_ids)
         g = self.num_gliders

@@ -53,6 +53,9 @@ class Discrete(Space):
         return self.start + np.int64(self.np_random.integers(self.n))
 
     def contains(self, x):
+        # A bool is not an action (an int subclass in Python, but rejected).
+        if isinstance(x, (bool, np.bool_)):
+            return False
         if isinstance(x, (int, np.integer)):
             v = int(x)
         elif isinstance(x, np.ndarray) and x.shape == () and np.issubdtype(x.dtype, np.integer):

@@ -128,10 +128,19 @@ void bind_flight(py::module_& m) {
       .def(
           "run",
           [](PyFlight& f, double duration) {
+            // Ctrl-C: the signal check, with the GIL, every 20 steps (1 s of
+            // flight for the paper's glider).
+            const auto check = [n = 0]() mutable {
+              if (++n % 20 != 0) return;
+              py::gil_scoped_acquire acquire;
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            };
             py::gil_scoped_release release;
-            f.impl->run(duration);
+            f.impl->run(duration, check);
           },
-          py::arg("duration"), "Flies every glider for `duration` seconds (a multiple of dt).")
+          py::arg("duration"),
+          "Flies every glider for `duration` seconds (a multiple of dt; the flight's time at "
+          "most 10^6 s). Ctrl-C stops it between two steps (KeyboardInterrupt).")
       .def("__len__", [](const PyFlight& f) { return f.impl->size(); })
       .def_property_readonly("size", [](const PyFlight& f) { return f.impl->size(); })
       .def_property_readonly("time", [](const PyFlight& f) { return f.impl->time(); },

@@ -120,7 +120,26 @@ void bind_params(py::class_<T>& cls, std::vector<std::string> fields, Validate v
         }
         value = members[s.c_str()];
       }
-      o.attr(key.c_str()) = value;
+      // A bool field takes True or False only (pybind11 would read 2 as True).
+      if (py::isinstance<py::bool_>(o.attr(key.c_str())) && !py::isinstance<py::bool_>(value)) {
+        const std::string field = name + "." + key;
+        throw soaring::invalid_argument(field, "soaring: invalid " + field + " = " +
+                                                   std::string(py::repr(value)) +
+                                                   " (allowed: True or False)");
+      }
+      try {
+        o.attr(key.c_str()) = value;
+      } catch (py::error_already_set& e) {
+        // pybind11's setter refuses a value of another type ("incompatible
+        // function arguments"): said as the library says a bad value.
+        if (!e.matches(PyExc_TypeError)) throw;
+        const std::string field = name + "." + key;
+        const std::string type_name = py::str(type.attr("__name__"));
+        throw soaring::invalid_argument(
+            field, "soaring: invalid " + field + " = " + std::string(py::repr(value)) +
+                       " (allowed: a value of type " + type_name +
+                       (type_name == "int" ? " in the field's range" : "") + ")");
+      }
     }
   };
   cls.def(py::init([set, validate](const py::kwargs& kw) {

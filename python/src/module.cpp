@@ -7,7 +7,13 @@
 
 #include "bindings.hpp"
 
+#include <soaring/study/config.hpp>
+
 #include <exception>
+
+#if !defined(SOARING_PYTHON_BUILT_FOR)
+#define SOARING_PYTHON_BUILT_FOR "the interpreter it was configured with"
+#endif
 #include <string>
 
 #if defined(_OPENMP)
@@ -21,6 +27,19 @@ PYBIND11_MODULE(_soaring, m) {
       "soaring: gliders harvesting energy from turbulent wind (docs/python.md). Parameter "
       "objects are in SI units; methods of fields, kernels, predictors and dynamics take and "
       "return non-dimensional values, as in the C++ library (convert with Scales).";
+
+  // NumPy first: without it every array and dtype below fails, and Python
+  // would say only "initialization failed".
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set& e) {
+    const std::string python = py::str(py::module_::import("sys").attr("executable"));
+    throw py::import_error("soaring needs NumPy, which " + python +
+                           " cannot import (" + std::string(py::str(e.value())) +
+                           "); the module was built for " SOARING_PYTHON_BUILT_FOR
+                           ": install NumPy for this interpreter (Debian: python3-numpy) or use "
+                           "that one");
+  }
 
   // soaring::invalid_argument -> soaring.InvalidArgument, a ValueError whose
   // message is the library's and whose `parameter` names the parameter.
@@ -47,7 +66,11 @@ PYBIND11_MODULE(_soaring, m) {
   m.def(
       "set_num_threads",
       [](int n) {
-        if (n < 1) throw py::value_error("set_num_threads n: expected an integer >= 1, got " + std::to_string(n));
+        // As the study's key threads: libgomp fails at tens of thousands.
+        if (n < 1 || n > soaring::study::StudyConfig::max_threads)
+          throw soaring::invalid_argument(
+              "n", "soaring: invalid n = " + std::to_string(n) + " (allowed: an integer in [1, " +
+                       std::to_string(soaring::study::StudyConfig::max_threads) + "])");
 #if defined(_OPENMP)
         omp_set_num_threads(n);
 #endif

@@ -120,7 +120,7 @@ struct Keys {
   std::vector<std::string> tau_c, memory_s, kinds;
   std::string fields, gliders, n, playouts, depth, threads, batch, seed, planner_seed, stop_after;
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0, wind_grid = 0;
-  bool segment_map = false, reuse_subtree = false, series = true;
+  std::string segment_map, reuse_subtree, series;  // booleans, read by parse_bool
   std::string choice, tree_policy, field_update, out;
   bool resume = false, dry_run = false, status = false;
 };
@@ -158,18 +158,18 @@ void add_sweep_keys(CLI::App& app, Keys& k) {
   app.add_option("--tau-c", k.tau_c,
                  "correlation times tau_c [s], comma-separated; inf or frozen: a "
                  "frozen field (default 16,32,64,128,inf)")
-      ->delimiter(',');
+      ;
   app.add_option("--memory", k.memory_s,
                  "partial-information memories t_m [s] (M = t_m / 0.5 s samples, "
                  "an integer; default 2,5,10,15,20,25)")
-      ->delimiter(',');
+      ;
   app.add_option("--kernel", k.kernel,
                  "the partial kind's prior: kolmogorov (default; the paper's), lattice, "
                  "squared-exponential or another registered kernel (listed below)");
   app.add_option("--kinds", k.kinds,
                  "glider kinds, comma-separated, in table order (default random,partial,full;"
                  " the kinds are listed below)")
-      ->delimiter(',');
+      ;
   add_integer(app, "--fields", k.fields, "independent wind fields per configuration (default 10)");
   add_integer(app, "--gliders", k.gliders, "gliders per field (default 20)");
   app.add_option("--duration", k.duration, "flight time [s] (default 500)");
@@ -278,17 +278,32 @@ bool config_files_ok(int argc, char** argv, const Say& say) {
       path = a.substr(9);
     if (path.empty())
       continue;
-    std::ifstream f(path);
-    if (!f)
-      continue;
-    std::ostringstream text;
-    text << f.rdbuf();
     try {
-      detail::study::check_config_text(text.str(), path);
+      detail::study::check_config_text(detail::study::read_config_file(path), path);
     } catch (const soaring::invalid_argument& e) {
       say(e.what());
       return false;
     }
+  }
+  return true;
+}
+
+// A flag given twice on the command line (CLI11 would say "At Most 1
+// required but received 2"): said by name. False if one is.
+bool flags_once(int argc, char** argv, const Say& say) {
+  std::map<std::string, int> seen;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || a == "--")
+      continue;
+    a = a.substr(0, a.find('='));
+    if (const auto it = seen.find(a); it != seen.end()) {
+      say("soaring: invalid " + a.substr(2) + " = given twice (arguments " +
+          std::to_string(it->second) + " and " + std::to_string(i) +
+          ") (allowed: each flag at most once; a list is one comma-separated value)");
+      return false;
+    }
+    seen.emplace(a, i);
   }
   return true;
 }
@@ -327,9 +342,10 @@ std::optional<int> parse_arguments(CLI::App& app, int argc, char** argv, const R
 // The keys given, applied to the preset's StudyConfig.
 // ---------------------------------------------------------------------------
 
-int integer_key(const std::string& key, const std::string& text) {
-  return static_cast<int>(detail::study::parse_integer(key, text, std::numeric_limits<int>::min(),
-                                                       std::numeric_limits<int>::max()));
+// An integer key in [lo, hi], the key's own range (the one validate()
+// checks), so that "1e3" or a value beyond it is refused naming that range.
+int integer_key(const std::string& key, const std::string& text, long long lo, long long hi) {
+  return static_cast<int>(detail::study::parse_integer(key, text, lo, hi));
 }
 
 long long count_key(const std::string& key, const std::string& text, long long lo) {
@@ -356,9 +372,9 @@ void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& conf
   if (given("--kinds"))
     config.kinds = parse_kind_list(k.kinds);
   if (given("--fields"))
-    config.fields = integer_key("fields", k.fields);
+    config.fields = integer_key("fields", k.fields, 1, StudyConfig::max_fields);
   if (given("--gliders"))
-    config.gliders = integer_key("gliders", k.gliders);
+    config.gliders = integer_key("gliders", k.gliders, 1, StudyConfig::max_gliders);
   if (given("--duration"))
     config.duration = k.duration;
   if (given("--t0"))
@@ -366,7 +382,7 @@ void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& conf
   if (given("--t1"))
     config.t1 = k.t1;
   if (given("--n"))
-    config.n = integer_key("n", k.n);
+    config.n = integer_key("n", k.n, 4, 512);
   if (given("--sigma"))
     config.sigma = k.sigma;
 }
@@ -376,13 +392,13 @@ void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& conf
 void apply_planner_and_run_keys(const CLI::App& app, const Keys& k, StudyConfig& config) {
   const auto given = [&](const char* flag) { return app.count(flag) > 0; };
   if (given("--playouts"))
-    config.planner.playouts = integer_key("playouts", k.playouts);
+    config.planner.playouts = integer_key("playouts", k.playouts, 1, MctsParams::max_playouts);
   if (given("--depth"))
-    config.planner.depth = integer_key("depth", k.depth);
+    config.planner.depth = integer_key("depth", k.depth, 1, MctsParams::max_depth);
   if (given("--segment-map"))
-    config.segment_map = k.segment_map;
+    config.segment_map = detail::study::parse_bool("segment-map", k.segment_map);
   if (given("--batch"))
-    config.planner.batch = integer_key("batch", k.batch);
+    config.planner.batch = integer_key("batch", k.batch, 1, MctsParams::max_batch);
   if (given("--wind-grid"))
     config.planner.wind_grid.spacing = k.wind_grid;
   if (given("--seed"))
@@ -394,15 +410,15 @@ void apply_planner_and_run_keys(const CLI::App& app, const Keys& k, StudyConfig&
   if (given("--tree-policy"))
     config.tree_policy = parse_tree_policy(k.tree_policy);
   if (given("--reuse-subtree"))
-    config.planner.reuse_subtree = k.reuse_subtree;
+    config.planner.reuse_subtree = detail::study::parse_bool("reuse-subtree", k.reuse_subtree);
   if (given("--field-update"))
     config.field_update = parse_field_update(k.field_update);
   if (given("--series"))
-    config.series = k.series;
+    config.series = detail::study::parse_bool("series", k.series);
   if (given("--record-interval"))
     config.flight.record_interval = k.record_interval;
   if (given("--threads"))
-    config.threads = integer_key("threads", k.threads);
+    config.threads = integer_key("threads", k.threads, 0, StudyConfig::max_threads);
   if (given("--out"))
     config.out = k.out;
 }
@@ -558,10 +574,12 @@ int print_dry_run(const StudyConfig& config, const Say& say) {
 // the indices into tasks(config) of the tasks to run, on every rank; nothing
 // (the error said) for a bad --out or --resume.
 std::optional<std::vector<std::int64_t>> pending_tasks(const StudyConfig& config, bool resume,
-                                                       const Ranks& ranks, const Say& say) {
+                                                       const Ranks& ranks, const Say& say,
+                                                       OutLock& lock) {
   std::vector<std::int64_t> pending;  // [0] = -1: configuration error
   if (ranks.root()) {
     try {
+      lock = lock_output(config);  // before anything is written to --out
       for (const Task& t : prepare_output(config, resume))
         pending.push_back(static_cast<std::int64_t>(t.index));
     } catch (const soaring::invalid_argument& e) {
@@ -679,8 +697,9 @@ int write_summary(const StudyConfig& config, const Say& say, std::string* messag
 int run_study(const StudyConfig& config, bool resume, long long stop_after, const Ranks& ranks,
               const Say& say, std::string* messages) {
   const std::vector<Task> all = tasks(config);
+  OutLock lock;  // --out is this run's until it returns
   const std::optional<std::vector<std::int64_t>> pending =
-      pending_tasks(config, resume, ranks, say);
+      pending_tasks(config, resume, ranks, say, lock);
   if (!pending)
     return exit_config;
   const int omp_threads = thread_count(config);
@@ -708,7 +727,7 @@ int cli(int argc, char** argv, std::string* messages) {
   CLI::App app{program_description};
   Keys keys;
   add_keys(app, keys);
-  if (!config_files_ok(argc, argv, say))
+  if (!flags_once(argc, argv, say) || !config_files_ok(argc, argv, say))
     return exit_config;
   if (const std::optional<int> code = parse_arguments(app, argc, argv, ranks, say))
     return *code;

@@ -176,6 +176,14 @@ double StudyConfig::result_bytes() const {
          static_cast<double>(sizeof(GliderResult));
 }
 
+double StudyConfig::planner_bytes() const {
+  const double tree = static_cast<double>(planner.playouts) * Moves::max_moves * 128.0;
+  const double grid = planner.wind_grid.nodes(static_cast<std::size_t>(planner.depth),
+                                              glider.decision_interval, 50.0) *
+                      static_cast<double>(WindGridParams::node_bytes);
+  return static_cast<double>(gliders) * (tree + grid);
+}
+
 int StudyConfig::memory_samples(double t_m) const noexcept {
   return static_cast<int>(std::llround(t_m / flight.sample_interval));
 }
@@ -233,10 +241,13 @@ void StudyConfig::validate() const {
   require(unique(kinds), "kinds", "[" + detail::study::join(kinds, ", ") + "]", "distinct kinds");
   require(fields >= 1 && fields <= max_fields, "fields", fields,
           "an integer in [1, " + std::to_string(max_fields) + "]");
-  require(gliders >= 1 && gliders <= 100000, "gliders", gliders, "an integer in [1, 100000]");
+  require(gliders >= 1 && gliders <= max_gliders, "gliders", gliders,
+          "an integer in [1, " + std::to_string(max_gliders) + "]");
   require(n >= 4 && n <= 512 && n % 2 == 0, "n", n, "an even integer in [4, 512]");
-  require(std::isfinite(sigma) && sigma >= 0.0, "sigma", sigma, "a finite number >= 0 [m/s]");
-  require(planner.playouts >= 1, "playouts", planner.playouts, "an integer >= 1");
+  require(std::isfinite(sigma) && sigma >= 0.0 && sigma <= max_sigma, "sigma", sigma,
+          "m/s in [0, " + shortest(max_sigma) + "]");
+  require(planner.playouts >= 1 && planner.playouts <= MctsParams::max_playouts, "playouts",
+          planner.playouts, "an integer in [1, " + std::to_string(MctsParams::max_playouts) + "]");
   require(planner.depth >= 1 && planner.depth <= 200, "depth", planner.depth,
           "an integer in [1, 200]");
   require(planner.batch >= 1 && planner.batch <= MctsParams::max_batch, "batch", planner.batch,
@@ -248,7 +259,8 @@ void StudyConfig::validate() const {
           "uct, proportional, proportional-flt-min or reference");
   require(std::isfinite(planner.wind_grid.spacing) && planner.wind_grid.spacing >= 0.0,
           "wind-grid", planner.wind_grid.spacing, "a finite number of metres >= 0 (0: off)");
-  require(threads >= 0, "threads", threads, "an integer >= 0 (0: OpenMP's default)");
+  require(threads >= 0 && threads <= max_threads, "threads", threads,
+          "an integer in [0, " + std::to_string(max_threads) + "] (0: OpenMP's default)");
   require(!out.empty(), "out", "\"\"", "a directory path");
   const double dt = glider.dt;
   const auto multiple_of = [](double v, double step) {
@@ -280,6 +292,20 @@ void StudyConfig::validate() const {
           "a task that fits in half this machine's memory (" +
               detail::study::bytes_text(budget) +
               "): fewer gliders, a shorter duration or a longer record-interval");
+  if (planner.wind_grid.spacing > 0.0 &&
+      planner.wind_grid.nodes(static_cast<std::size_t>(planner.depth), glider.decision_interval,
+                              50.0) * WindGridParams::node_bytes * gliders >
+          0.5 * budget)
+    detail::throw_invalid("wind-grid",
+                          shortest(planner.wind_grid.spacing) + " m (" +
+                              detail::study::bytes_text(planner_bytes()) + " of planners per task)",
+                          "a spacing whose grids fit in a quarter of this machine's memory (" +
+                              detail::study::bytes_text(0.5 * budget) + "), e.g. 10 m");
+  require(planner_bytes() <= budget, "playouts",
+          std::to_string(planner.playouts) + " (x " + std::to_string(gliders) + " gliders: " +
+              detail::study::bytes_text(planner_bytes()) + " of planners per task)",
+          "a task whose planners fit in half this machine's memory (" +
+              detail::study::bytes_text(budget) + "): fewer playouts or fewer gliders");
   require(result_bytes() <= budget, "fields",
           std::to_string(fields) + " (x " + std::to_string(gliders) + " gliders x " +
               std::to_string(configuration_count()) + " configurations: " +

@@ -2,6 +2,10 @@
 
 #include "soaring/study/files.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -307,6 +311,44 @@ std::vector<Task> prepare_output(const StudyConfig& c, bool resume) {
     if (!resume || !task_finished(c, t))
       pending.push_back(t);
   return pending;
+}
+
+OutLock& OutLock::operator=(OutLock&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0)
+      ::close(fd_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+OutLock::~OutLock() {
+  if (fd_ >= 0)
+    ::close(fd_);  // releases the flock
+}
+
+OutLock lock_output(const StudyConfig& c) {
+  namespace fs = std::filesystem;
+  const std::string out = c.out.string();
+  std::error_code ec;
+  fs::create_directories(c.out, ec);
+  if (ec)
+    detail::throw_invalid("out", out,
+                          "a directory that can be created and written (" + ec.message() + ")");
+  // The directory itself is locked: no file of its own in --out.
+  const int fd = ::open(out.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0)
+    detail::throw_invalid("out", out, "a directory that can be opened");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    detail::throw_invalid("out", out + " (in use by another running study)",
+                          "a directory no other running study writes to: wait for that run "
+                          "to end, or use another --out");
+  }
+  OutLock lock;
+  lock.fd_ = fd;
+  return lock;
 }
 
 std::vector<std::vector<GliderResult>> read_all_tasks(const StudyConfig& c) {

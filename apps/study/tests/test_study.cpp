@@ -21,6 +21,12 @@
 #include <tuple>
 #include <vector>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "soaring/core/arithmetic.hpp"
 #include "soaring/study/study.hpp"
 #include "support.hpp"
@@ -1201,4 +1207,133 @@ TEST_CASE("study series = false: no time series, the same results, resumable") {
   // Runs with series keep the config.toml of before the key existed.
   CHECK(read_file(a.out / "config.toml").find("series =") == std::string::npos);
   CHECK(prepare_output(b, true).empty());  // nothing left to run
+}
+
+TEST_CASE("study config text: a NUL byte, a second '=', a device and an oversized file are "
+          "refused with the whole message; booleans are true or false") {
+  using detail::study::check_config_text;
+  const auto message = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const soaring::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  // The NUL is shown as \x00 and the rest of the line follows it.
+  const std::string nul = message(
+      [] { check_config_text(std::string("fields = 2\0 tail\n", 17), "c.toml"); });
+  CHECK(nul.find("\\x00 tail") != std::string::npos);
+  CHECK(nul.find("c.toml line 1") != std::string::npos);
+  const std::string twice = message([] { check_config_text("fields = = 1\n", "c.toml"); });
+  CHECK(twice.find("invalid fields") != std::string::npos);
+  CHECK(twice.find("c.toml line 1") != std::string::npos);
+  // A device would be read without end, a directory is not a config.
+  CHECK(message([] { (void)detail::study::read_config_file("/dev/zero"); }).find("regular file") !=
+        std::string::npos);
+  test::TempDir dir;
+  CHECK(message([&] { (void)detail::study::read_config_file(dir.path.string()); })
+            .find("regular file") != std::string::npos);
+  const auto big = dir.path / "big.toml";
+  {
+    std::ofstream f(big);
+    f << std::string(detail::study::max_config_bytes + 1, '#');
+  }
+  CHECK(message([&] { (void)detail::study::read_config_file(big.string()); })
+            .find("at most 1048576 bytes") != std::string::npos);
+  CHECK(detail::study::read_config_file((dir.path / "missing.toml").string()).empty());
+  // Booleans.
+  CHECK(detail::study::parse_bool("series", " true "));
+  CHECK_FALSE(detail::study::parse_bool("series", "0"));
+  for (const char* bad : {"2", "-1", "", "truth"}) {
+    CAPTURE(bad);
+    CHECK(message([&] { (void)detail::study::parse_bool("series", bad); })
+              .find("invalid series") != std::string::npos);
+  }
+}
+
+TEST_CASE("study limits: threads, sigma, playouts and the wind grid are bounded before any "
+          "task runs") {
+  const auto key = [](const StudyConfig& c) {
+    try {
+      c.validate();
+    } catch (const soaring::invalid_argument& e) {
+      return e.parameter();
+    }
+    return std::string();
+  };
+  StudyConfig c = StudyConfig::paper();
+  CHECK(key(c).empty());
+  c.threads = StudyConfig::max_threads;
+  CHECK(key(c).empty());
+  c.threads = StudyConfig::max_threads + 1;
+  CHECK(key(c) == "threads");
+  c = StudyConfig::paper();
+  c.sigma = StudyConfig::max_sigma;
+  CHECK(key(c).empty());
+  c.sigma = 1e300;
+  CHECK(key(c) == "sigma");
+  c = StudyConfig::paper();
+  c.planner.playouts = MctsParams::max_playouts + 1;
+  CHECK(key(c) == "playouts");
+  c = StudyConfig::paper();
+  c.planner.wind_grid.spacing = 10.0;  // the suggested spacing: fits
+  CHECK(key(c).empty());
+  c.planner.wind_grid.spacing = 1e-3;  // ~10^16 nodes per glider
+  CHECK(key(c) == "wind-grid");
+  // The estimate is the grid WindGrid::reset sizes: one slice of reach
+  // R = 1 s x 10 m/s x 1.25 + h at h = 1 m holds (2R/h + 2)^2 (2(R/4 + h)/h + 2)
+  // nodes, rounded up.
+  WindGridParams g;
+  g.spacing = 1.0;
+  const double r = 12.5 + 1.0, nx = std::ceil(2.0 * r) + 2.0, nz = std::ceil(2.0 * (0.25 * r + 1.0)) + 2.0;
+  CHECK(g.nodes(1, 1.0, 10.0) == nx * nx * nz);
+}
+
+TEST_CASE("study output lock: a second run on the same --out is refused while the first holds "
+          "it, and a killed holder releases it") {
+  test::TempDir dir;
+  StudyConfig c = StudyConfig::paper();
+  c.out = dir.path / "out";
+  const auto refused = [&] {
+    try {
+      (void)lock_output(c);
+    } catch (const soaring::invalid_argument& e) {
+      return e.parameter() == "out" &&
+             std::string(e.what()).find("in use by another running study") != std::string::npos;
+    }
+    return false;
+  };
+  {
+    const OutLock held = lock_output(c);
+    CHECK(refused());  // another run in this process
+  }
+  CHECK_FALSE(refused());  // released with its object
+  // Another process holds it, then dies by SIGKILL.
+  // (The child makes system calls only: no allocation after a fork.)
+  const std::string path = c.out.string();
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd < 0 || ::flock(fd, LOCK_EX) != 0)
+      ::_exit(1);
+    const char byte = 'x';
+    (void)!::write(ready[1], &byte, 1);
+    for (;;)
+      ::pause();
+  }
+  char byte = 0;
+  REQUIRE(::read(ready[0], &byte, 1) == 1);
+  CHECK(refused());
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  CHECK_FALSE(refused());
+  ::close(ready[0]);
+  ::close(ready[1]);
+  // No file of the lock's own in --out.
+  CHECK(std::filesystem::is_empty(c.out));
 }

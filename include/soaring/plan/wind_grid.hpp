@@ -28,8 +28,24 @@
 namespace soaring {
 
 struct WindGridParams {
+  static constexpr std::size_t node_bytes = 16;  // one node: 3 floats and a stamp
   double spacing = 0.0;       // m between nodes (10 m suggested); 0: no grid
   double reach_factor = 1.25; // box half-width, in units of the paths' reach
+
+  // The nodes of the grids of `slices` segments of `interval` [s] at ground
+  // speed `speed` [m/s] (the boxes WindGrid::reset sizes), for sizing
+  // checks before any work; 0 with no grid.
+  [[nodiscard]] double nodes(std::size_t slices, double interval, double speed) const noexcept {
+    if (!(spacing > 0.0)) return 0.0;
+    double total = 0.0;
+    for (std::size_t k = 0; k < slices; ++k) {
+      const double reach = (static_cast<double>(k) + 1.0) * interval * speed * reach_factor + spacing;
+      const double zreach = 0.25 * reach + spacing;
+      const double nx = std::ceil(2.0 * reach / spacing) + 2.0;
+      total += nx * nx * (std::ceil(2.0 * zreach / spacing) + 2.0);
+    }
+    return total;
+  }
 
   void validate() const {
     detail::require(std::isfinite(spacing) && spacing >= 0.0, "WindGridParams.spacing", spacing,

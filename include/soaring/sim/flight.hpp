@@ -175,18 +175,34 @@ class Flight {
   // at that instant (e.g. [&](const FourierWind& f) { full.update(f); }).
   void on_decision(std::function<void(const Field&)> hook) { hooks_.push_back(std::move(hook)); }
 
-  // Flies every glider for `duration` seconds (a multiple of dt). Events of
-  // the final instant that need no decision (field update, row) happen at
-  // its end, so a 100 s run has its last row at 100 s.
+  // The longest flight (s of flight time): its rows (every record interval,
+  // per glider) stay bounded.
+  static constexpr double max_seconds = 1e6;
+
+  // Flies every glider for `duration` seconds (a multiple of dt; the flight's
+  // time stays within max_seconds). Events of the final instant that need no
+  // decision (field update, row) happen at its end, so a 100 s run has its
+  // last row at 100 s.
   void run(double duration) {
+    run(duration, [] {});
+  }
+  // The same, calling check() before every step: a long run can be stopped
+  // by an exception from it (the Python binding's Ctrl-C).
+  template <class Check>
+  void run(double duration, Check&& check) {
     detail::require(std::isfinite(duration) && duration >= 0.0, "Flight::run duration",
                     duration, "a finite number of seconds >= 0");
     const double steps_real = duration / dynamics_.dt();
     detail::require(std::abs(steps_real - std::round(steps_real)) < 1e-9, "Flight::run duration",
                     duration, "a multiple of the dynamics' dt");
+    detail::require(time() + duration <= max_seconds * (1.0 + 1e-12), "Flight::run duration",
+                    duration,
+                    "seconds that keep the flight within " + detail::to_text(max_seconds) +
+                        " s (it has flown " + detail::to_text(time()) + " s)");
     const auto steps = static_cast<std::int64_t>(std::llround(steps_real));
     if (n_ == 0 && !started_) start();
     for (std::int64_t i = 0; i < steps; ++i) {
+      check();
       instant(true);
       step();
     }

@@ -23,6 +23,10 @@ enum class MctsChoice { best_mean, most_visited };
 
 struct MctsParams {
   static constexpr int max_batch = 64;
+  static constexpr int max_depth = 200;
+  // A tree holds about (moves per node) nodes per playout, ~100 bytes each:
+  // 10^6 playouts are ~1 GB per planner.
+  static constexpr int max_playouts = 1'000'000;
   int depth = 20;             // decisions per planned path (10 s at 0.5 s)
   int playouts = 10000;       // per decision
   double exploration = 0.5;   // C of the UCT bonus, >= 0
@@ -45,7 +49,8 @@ struct MctsParams {
   void validate() const {
     detail::require(depth >= 1 && depth <= 200, "MctsParams.depth", depth,
                     "an integer in [1, 200]");
-    detail::require(playouts >= 1, "MctsParams.playouts", playouts, "an integer >= 1");
+    detail::require(playouts >= 1 && playouts <= max_playouts, "MctsParams.playouts", playouts,
+                    "an integer in [1, 10^6]");
     detail::require(std::isfinite(exploration) && exploration >= 0.0, "MctsParams.exploration",
                     exploration, "a finite number >= 0");
     detail::require(choice == MctsChoice::best_mean || choice == MctsChoice::most_visited,

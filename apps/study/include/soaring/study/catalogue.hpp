@@ -375,8 +375,10 @@ class AnyFlight {
   // Returns its index. Before the first run() only.
   virtual std::size_t add(const GliderKind& kind, const GliderSpec& spec, const std::any& start,
                           InitialCondition initial) = 0;
-  // Flies every glider for `duration` seconds (a multiple of dt).
-  virtual void run(double duration) = 0;
+  // Flies every glider for `duration` seconds (a multiple of dt), calling
+  // check() before every step if it is set (a Ctrl-C check that throws).
+  virtual void run(double duration, const std::function<void()>& check) = 0;
+  void run(double duration) { run(duration, {}); }
   [[nodiscard]] virtual std::size_t size() const = 0;
   [[nodiscard]] virtual std::span<const FlightRow> track(std::size_t i) const = 0;
   [[nodiscard]] virtual EnergyBudget budget(std::size_t i) const = 0;
@@ -422,7 +424,12 @@ class CatalogueFlight final : public AnyFlight {
     kinds_.push_back(kind.name);
     return index;
   }
-  void run(double duration) override { flight_.run(duration); }
+  void run(double duration, const std::function<void()>& check) override {
+    if (check)
+      flight_.run(duration, check);
+    else
+      flight_.run(duration);
+  }
   [[nodiscard]] std::size_t size() const override { return flight_.size(); }
   [[nodiscard]] std::span<const FlightRow> track(std::size_t i) const override {
     return flight_.track(i);

@@ -149,6 +149,15 @@ struct StudyConfig {
 
   static constexpr double max_duration = 1e6;  // s of flight (2 x 10^6 decisions at 0.5 s)
   static constexpr int max_fields = 1000000;
+  static constexpr int max_gliders = 100000;
+  // OpenMP threads per process: libgomp fails (aborts, crashes) at tens of
+  // thousands; far more than any machine's cores.
+  static constexpr int max_threads = 1024;
+  // Per-component RMS wind [m/s], five times the study's: at 7 m/s and above
+  // some random gliders' states diverge within 300 s, the fixed 0.05 s steps
+  // no longer resolving the accelerations in the gusts
+  // (docs/reproducing.md#limits).
+  static constexpr double max_sigma = 5.0;
 
   // Configurations of the sweep: per tau_c, one per kind (one per memory for
   // a kind that uses it).
@@ -158,6 +167,11 @@ struct StudyConfig {
   [[nodiscard]] double task_track_bytes() const noexcept;
   // Bytes of every glider's results, read back to build the summary.
   [[nodiscard]] double result_bytes() const;
+  // Bytes of a task's planners: each glider's search tree (at most
+  // Moves::max_moves nodes of <= 128 bytes per playout) and its wind grid
+  // (WindGridParams::nodes at 50 m/s, an upper bound of the models' ground
+  // speeds).
+  [[nodiscard]] double planner_bytes() const;
 
   // Partial-information memory M (samples) for t_m seconds.
   [[nodiscard]] int memory_samples(double t_m) const noexcept;

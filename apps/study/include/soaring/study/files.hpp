@@ -98,6 +98,27 @@ void check_recorded_config(const StudyConfig& c);
 // Throws soaring::invalid_argument naming "out" (or "resume").
 [[nodiscard]] std::vector<Task> prepare_output(const StudyConfig& c, bool resume);
 
+// The exclusive use of an output directory by one running study: an flock
+// on the directory itself (no file is added to it), released when the
+// object is destroyed or its process dies (kill -9 included), so a crashed
+// run never blocks the next.
+class OutLock {
+ public:
+  OutLock() = default;
+  OutLock(OutLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  OutLock& operator=(OutLock&& o) noexcept;
+  OutLock(const OutLock&) = delete;
+  OutLock& operator=(const OutLock&) = delete;
+  ~OutLock();
+
+ private:
+  friend OutLock lock_output(const StudyConfig& c);
+  int fd_ = -1;
+};
+// Takes <out>'s lock (creating <out>); throws naming "out" if another
+// process (or another run in this one) holds it.
+[[nodiscard]] OutLock lock_output(const StudyConfig& c);
+
 // Reads every task file (throws naming "out" if a task is not finished).
 [[nodiscard]] std::vector<std::vector<GliderResult>> read_all_tasks(const StudyConfig& c);
 

@@ -11,7 +11,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -78,6 +81,58 @@ inline long long parse_integer(std::string_view key, std::string_view text, long
   return v;
 }
 
+// `text` with its control characters (NUL included) written \xNN, so that
+// a message quoting it is printed whole.
+inline std::string printable(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+// A boolean key: true / false (also yes / no, on / off, 1 / 0); anything
+// else, "2" or "-1" included, is refused naming the key.
+inline bool parse_bool(std::string_view key, std::string_view text) {
+  const std::string t = trim(text);
+  if (t == "true" || t == "yes" || t == "on" || t == "1")
+    return true;
+  if (t == "false" || t == "no" || t == "off" || t == "0")
+    return false;
+  detail::throw_invalid(key, t.empty() ? std::string("\"\"") : printable(t),
+                        "true or false (or yes / no, on / off, 1 / 0)");
+}
+
+// The largest --config file read (bytes): a config is a few dozen lines.
+inline constexpr std::uintmax_t max_config_bytes = 1 << 20;
+
+// The text of a --config file: a regular file of at most max_config_bytes;
+// else throws naming "config" (a missing file is reported by the parser).
+inline std::string read_config_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    return {};
+  if (!std::filesystem::is_regular_file(status))
+    detail::throw_invalid("config", printable(path), "a regular file (not a device, pipe or directory)");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > max_config_bytes)
+    detail::throw_invalid("config", printable(path) + " (" + std::to_string(size) + " bytes)",
+                          "a file of at most " + std::to_string(max_config_bytes) + " bytes");
+  std::ifstream f(path, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  f.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  return text;
+}
+
 // Checks the text of a --config file before it is read (file: its name, for
 // the messages): every line is blank, a comment (# ...), or
 //   key = value    [# comment]
@@ -109,12 +164,14 @@ inline void check_config_text(std::string_view text, const std::string& file) {
     if (line.empty())
       continue;
     std::string shown = "'";  // (appended: GCC 12 -O3 warns wrongly on "'" + std::string)
-    shown += trim(raw);
+    shown += printable(trim(raw));
     shown += "' (";
     shown += where;
     shown += ")";
     if (quote != 0)
       detail::throw_invalid("config", shown, "a value whose quotes are closed on its line");
+    if (raw.find('\0') != std::string::npos)
+      detail::throw_invalid("config", shown, "text without NUL bytes");
     const auto eq = line.find('=');
     if (line.front() == '[' || eq == std::string::npos)
       detail::throw_invalid("config", shown,
@@ -129,6 +186,9 @@ inline void check_config_text(std::string_view text, const std::string& file) {
       detail::throw_invalid("config", shown, "a key of letters, digits, '-' and '_' before '='");
     if (value.empty())
       detail::throw_invalid(key, "nothing (" + where + ")", "a value after '='");
+    if (value.front() == '=')
+      detail::throw_invalid(key, printable(value) + " (" + where + ")",
+                            "one '=' between the key and its value");
     if (value.front() == '[' || value.back() == ']') {
       int depth = 0;
       bool balanced = value.front() == '[' && value.back() == ']';
