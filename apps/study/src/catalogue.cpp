@@ -164,9 +164,9 @@ const KernelModel& find_kernel(std::string_view name) {
 std::vector<std::string> kernel_names() { return names_of(kernels()); }
 
 KernelTable kernel_table(std::string_view name, const WindParams& wind, double horizon_s,
-                         int memory_samples, double sample_interval) {
+                         int memory_samples, double sample_interval, double reach_m) {
   return planning_kernel_table(find_kernel(name).make(wind), wind, horizon_s, memory_samples,
-                               sample_interval);
+                               sample_interval, reach_m);
 }
 
 bool register_glider_kind(GliderKind kind) {

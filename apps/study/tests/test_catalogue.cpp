@@ -362,3 +362,37 @@ TEST_CASE("glider kinds: full-scalar equals full in a frozen field and differs a
   REQUIRE(partial.size() == 2);
   CHECK(partial != results(16.0, "partial-lattice"));
 }
+
+TEST_CASE("catalogue: the planner's kernel table reaches as far as the glider flies; the "
+          "Glider's is the half box diagonal for every committed setting") {
+  WindParams w;
+  w.n = 8;
+  const FourierWind wind(w);
+  SharedObjects shared;
+  const auto reach = [&](const auto& dynamics, int memory_samples, int depth) {
+    GliderSpec spec;
+    spec.memory_samples = memory_samples;
+    spec.planner.depth = depth;
+    NewGlider<std::remove_cvref_t<decltype(dynamics)>> g(
+        spec, wind, dynamics, shared, [](auto) {}, [](auto) {});
+    return std::pair{g.reach(), g.kernel_table().r_max()};
+  };
+  const double half_diagonal = w.scales.length_to_nd(w.box_size) * std::sqrt(3.0) / 2.0;
+  // The Glider at the paper's settings (M = 50, depth 20: 1.1 x 10 m/s x
+  // 35.5 s = 390.5 m) and the reference preset's (1 s decisions, depth 12,
+  // v_c = 9.90 m/s: 1.1 x 9.90 x 38 s = 414 m): within 433 m, so the table
+  // is the one the committed sweeps were flown with.
+  const auto [paper_reach, paper_r] = reach(Glider(), 50, 20);
+  CHECK(paper_reach == doctest::Approx(1.1 * 10.0 * 35.5));
+  CHECK(paper_r == half_diagonal);
+  const StudyConfig ref = StudyConfig::reference();
+  const auto [ref_reach, ref_r] = reach(Glider(ref.glider), 50, 12);
+  CHECK(ref_reach < w.box_size * std::sqrt(3.0) / 2.0);
+  CHECK(ref_r == half_diagonal);
+  // The Sailplane starts at 26.7 m/s: at M = 40 (t_m = 20 s) its reach,
+  // 1.1 x 26.7 x 30.5 s = 896 m, is beyond the diagonal, and the table covers it.
+  const Sailplane sailplane;
+  const auto [sail_reach, sail_r] = reach(sailplane, 40, 20);
+  CHECK(sail_reach == doctest::Approx(1.1 * 26.7 * 30.5).epsilon(2e-3));
+  CHECK(sail_r == doctest::Approx(w.scales.length_to_nd(sail_reach)));
+}

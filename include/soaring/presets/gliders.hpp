@@ -67,14 +67,19 @@ inline MctsParams reference_mcts_params() {
 }
 
 // A kernel tabulated over the distances and lags a planner meets: r up to
-// the half box diagonal (beyond it the kernel is ~0; lookups there fall back
-// to the kernel itself and are counted), t up to the memory span plus the
-// planning horizon [s] (planning_horizon, plan/mcts/params.hpp).
+// the half box diagonal, or `reach_m` [m] if that is larger (the distance
+// the glider can cover over its memory and horizon: NewGlider's tables give
+// 1.1 x the start speed x that time, which the fast sailplane needs; beyond
+// r_max lookups fall back to the kernel itself, a slow quadrature, and are
+// counted), t up to the memory span plus the planning horizon [s]
+// (planning_horizon, plan/mcts/params.hpp).
 template <class K>
 Tabulated<K> planning_kernel_table(K kernel, const WindParams& wind, double horizon_s,
-                                   int memory_samples, double sample_interval = 0.5) {
+                                   int memory_samples, double sample_interval = 0.5,
+                                   double reach_m = 0.0) {
   const Scales& sc = wind.scales;
-  const double r_max = sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0;
+  const double r_max =
+      std::max(sc.length_to_nd(wind.box_size) * std::sqrt(3.0) / 2.0, sc.length_to_nd(reach_m));
   const double t_max = sc.time_to_nd(memory_samples * sample_interval + horizon_s);
   return Tabulated<K>(std::move(kernel), r_max, t_max);
 }

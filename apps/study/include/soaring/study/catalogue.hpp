@@ -90,10 +90,11 @@ bool register_kernel(std::string name, std::string description, F make) {
 [[nodiscard]] std::vector<std::string> kernel_names();
 
 // The kernel `name` of the field `wind`, tabulated over the distances and
-// lags a planner meets (planning_kernel_table, soaring/presets/gliders.hpp).
+// lags a planner meets (planning_kernel_table, soaring/presets/gliders.hpp;
+// reach_m: the distance [m] the glider covers over its memory and horizon).
 [[nodiscard]] KernelTable kernel_table(std::string_view name, const WindParams& wind,
                                        double horizon_s, int memory_samples,
-                                       double sample_interval);
+                                       double sample_interval, double reach_m = 0.0);
 
 // ---------------------------------------------------------------------------
 // One glider: its settings, its pilot, what its kind's add() gets
@@ -261,6 +262,9 @@ class NewGlider {
       return *spec_.table;
     return kernel_table(spec_.kernel);
   }
+  // Its distances reach as far as the glider flies over its memory and
+  // horizon at 1.1 times its start speed (reach()), at least the half box
+  // diagonal.
   [[nodiscard]] const KernelTable& kernel_table(std::string_view kernel) {
     const double h = horizon();
     const std::string key = "kernel-table " + std::string(kernel) + " " + std::to_string(h) + " " +
@@ -268,9 +272,19 @@ class NewGlider {
                             std::to_string(spec_.sample_interval);
     if (const KernelTable* t = find_shared<KernelTable>(key))
       return *t;
-    return add_shared<KernelTable>(key, soaring::study::kernel_table(kernel, wind_params(), h,
-                                                                     spec_.memory_samples,
-                                                                     spec_.sample_interval));
+    return add_shared<KernelTable>(
+        key, soaring::study::kernel_table(kernel, wind_params(), h, spec_.memory_samples,
+                                          spec_.sample_interval, reach()));
+  }
+  // 1.1 x the start speed [m/s] x (memory span + horizon) [s]: how far a
+  // planned point lies from the oldest sample at the ground speeds the
+  // glider mostly flies (the Glider: 11 m/s, within the half box diagonal
+  // for every memory up to 25 s and both presets, so its tables are the
+  // diagonal's; the Sailplane: ~29 m/s, beyond it: docs/dynamics.md#the-planners-kernel-table).
+  [[nodiscard]] double reach() const {
+    const auto s = start_state(dynamics_, Vec3{}, 0.0, InitialCondition::paper, 0.0);
+    const double speed = norm(s.velocity) * dynamics_.scales().velocity;
+    return 1.1 * speed * (spec_.memory_samples * spec_.sample_interval + horizon());
   }
 
  private:
