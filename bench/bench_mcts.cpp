@@ -65,11 +65,11 @@ const Scene& scene() {
   return s;
 }
 
-template <class Seg = soaring::HeldWind<>, class P>
+template <class Seg = soaring::HeldWind<>, class Play = soaring::Sequential, class P>
 void run_decisions(benchmark::State& state, const P& predictor, soaring::MctsParams params) {
   const Scene& sc = scene();
   const soaring::Glider glider;
-  soaring::Mcts<P, soaring::Glider, soaring::Uct, Seg> mcts(glider, params, 1, 0);
+  soaring::Mcts<P, soaring::Glider, soaring::Uct, Seg, Play> mcts(glider, params, 1, 0);
   std::uint64_t k = 0;
   soaring::Decision d{};
   for (auto _ : state) {
@@ -176,20 +176,20 @@ void BM_MctsDecisionNoInformationMap(benchmark::State& state) {
 }
 BENCHMARK(BM_MctsDecisionNoInformationMap)->Arg(10000)->Unit(benchmark::kMillisecond);
 
-// Batched playouts (MctsParams::batch): the argument is the batch, with the
-// segment map, 10^4 playouts.
+// Batched playouts (the Batched schedule, MctsParams::batch): the argument
+// is the batch, with the segment map, 10^4 playouts.
 void BM_MctsDecisionNoInformationBatch(benchmark::State& state) {
-  run_decisions<Mapped>(state, soaring::NoInformation{}, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped, soaring::Batched>(state, soaring::NoInformation{}, mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionNoInformationBatch)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionFullBatch(benchmark::State& state) {
-  run_decisions<Mapped>(state, full_predictor(), mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped, soaring::Batched>(state, full_predictor(), mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionFullBatch)->Arg(8)->Unit(benchmark::kMillisecond);
 
 void BM_MctsDecisionGpBatch(benchmark::State& state) {
-  run_decisions<Mapped>(state, scene().gp, mapped(10000, 0.0, static_cast<int>(state.range(0))));
+  run_decisions<Mapped, soaring::Batched>(state, scene().gp, mapped(10000, 0.0, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MctsDecisionGpBatch)->Arg(8)->Unit(benchmark::kMillisecond);
 

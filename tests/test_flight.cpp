@@ -132,7 +132,7 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
   // the full-information predictor is shared. 4 and 8 threads oversubscribe
   // a 2-core machine, which only changes the interleaving.
   // The flight with the tree policy Tree for the MCTS gliders.
-  const auto fly_with = [&]<class Tree, class Seg>(int threads, int variant) {
+  const auto fly_with = [&]<class Tree, class Seg, class Play = Sequential>(int threads, int variant) {
     const bool fast = variant == 1;
     omp_set_num_threads(threads);
     FourierWind wind = make_wind(16, 21, 32.0);
@@ -146,8 +146,8 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
     mp.wind_grid.spacing = fast ? 10.0 : 0.0;
     mp.batch = fast || variant == 3 ? 8 : 1;
     FullPredictor full(wind, full_information_params(planning_horizon(mp, glider.decision_interval())));
-    using Partial = PlannerPilot<Mcts<Gp, Glider, Tree, Seg>>;
-    using Full = PlannerPilot<Mcts<FullPredictor, Glider, Tree, Seg>, SharedPredictor>;
+    using Partial = PlannerPilot<Mcts<Gp, Glider, Tree, Seg, Play>>;
+    using Full = PlannerPilot<Mcts<FullPredictor, Glider, Tree, Seg, Play>, SharedPredictor>;
     Flight<FourierWind, Glider, Partial, RandomPilot<Glider>, Full> flight(wind, glider);
     flight.on_decision([&full](const FourierWind& f) { full.update(f); });
     for (std::uint64_t i = 0; i < 3; ++i) {
@@ -165,10 +165,11 @@ TEST_CASE("same seed, 1, 2, 4 and 8 threads: identical trajectories of mixed gli
   const auto fly = [&](int threads, int variant) {
     using Default = HeldWind<>;
     if (variant == 1)  // the approximations: the segment map and the wind grid
-      return fly_with.template operator()<Uct, HeldWind<MappedFlow, GridLookup>>(threads, variant);
+      return fly_with.template operator()<Uct, HeldWind<MappedFlow, GridLookup>, Batched>(threads,
+                                                                                   variant);
     if (variant == 2) return fly_with.template operator()<Proportional, Default>(threads, variant);
     if (variant == 3)
-      return fly_with.template operator()<ProportionalFltMin, Default>(threads, variant);
+      return fly_with.template operator()<ProportionalFltMin, Default, Batched>(threads, variant);
     return fly_with.template operator()<Uct, Default>(threads, variant);
   };
   std::vector<FlightRow> uct;

@@ -179,7 +179,7 @@ TEST_CASE("every playout is backed up: root-child visits add up to the playouts"
     p.playouts = 1500;
     p.depth = 8;
     p.batch = batch;
-    Mcts<NoInformation> mcts(glider, p, 3, 1);
+    Mcts<NoInformation, Glider, Uct, HeldWind<>, Batched> mcts(glider, p, 3, 1);
     const Decision d = mcts.decide(level_flight(), NoInformation{}, 0.0, 0);
     CHECK(d.visits[0] + d.visits[1] + d.visits[2] == p.playouts);
     // One new node per playout, plus the unvisited siblings allocated with it.
@@ -216,7 +216,8 @@ TEST_CASE("batched playouts: the same decisions in the clear cases, reproducible
   MctsParams p;
   p.playouts = 2000;
   p.batch = 8;
-  Mcts<NoInformation> still(glider, p, 7, 0);
+  using Batch = Batched;
+  Mcts<NoInformation, Glider, Uct, HeldWind<>, Batch> still(glider, p, 7, 0);
   const GliderState banked = level_flight(3 * glider.params().bank_step());
   for (int k = 0; k < 5; ++k) CHECK(still.decide(banked, NoInformation{}, 0.5 * k, k).move == -1);
   ThermalParams tp;
@@ -225,7 +226,7 @@ TEST_CASE("batched playouts: the same decisions in the clear cases, reproducible
   const Thermal thermal(tp);
   const KnownWind<Thermal> known(thermal);
   p.playouts = 4000;
-  Mcts<KnownWind<Thermal>> a(glider, p, 1, 0), b(glider, p, 1, 0);
+  Mcts<KnownWind<Thermal>, Glider, Uct, HeldWind<>, Batch> a(glider, p, 1, 0), b(glider, p, 1, 0);
   const GliderState s{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
   const Decision da = a.decide(s, known, 0.0, 0);
   CHECK(da.move == 1);
@@ -233,6 +234,40 @@ TEST_CASE("batched playouts: the same decisions in the clear cases, reproducible
   const Decision db = b.decide(s, known, 0.0, 0);
   CHECK(db.values == da.values);
   CHECK(db.visits == da.visits);
+}
+
+TEST_CASE("playout schedules: Batched with one in flight builds Sequential's tree") {
+  // With batch = 1 a batch's virtual visit is undone before its own backup,
+  // so the two schedules make the same calls in the same order: every
+  // node's statistics are equal bit for bit (in a thermal, where the values
+  // differ from child to child). Sequential refuses a batch it would ignore.
+  const Glider glider;
+  ThermalParams tp;
+  tp.x = 0.0;
+  tp.y = 0.0;
+  const Thermal thermal(tp);
+  const KnownWind<Thermal> known(thermal);
+  MctsParams p;
+  p.playouts = 1500;
+  Mcts<KnownWind<Thermal>> seq(glider, p, 5, 2);
+  Mcts<KnownWind<Thermal>, Glider, Uct, HeldWind<>, Batched> one(glider, p, 5, 2);
+  const GliderState s{{0.0, -6.0, 10.0}, {1.0, 0.0, 0.0}, 0.0};
+  const Decision ds = seq.decide(s, known, 0.0, 3);
+  const Decision d1 = one.decide(s, known, 0.0, 3);
+  CHECK(ds.values == d1.values);
+  CHECK(ds.visits == d1.visits);
+  REQUIRE(seq.nodes().size() == one.nodes().size());
+  bool same = true;
+  for (std::size_t i = 0; i < seq.nodes().size(); ++i)
+    same = same && seq.nodes()[i].value == one.nodes()[i].value &&
+           seq.nodes()[i].visits == one.nodes()[i].visits;
+  CHECK(same);
+  p.batch = 8;
+  CHECK_THROWS_WITH_AS((Mcts<KnownWind<Thermal>>(glider, p, 5, 2)),
+                       doctest::Contains("MctsParams.batch"), invalid_argument);
+  p.batch = 65;
+  CHECK_THROWS_WITH_AS((Mcts<KnownWind<Thermal>, Glider, Uct, HeldWind<>, Batched>(glider, p, 5, 2)),
+                       doctest::Contains("MctsParams.batch"), invalid_argument);
 }
 
 TEST_CASE("MCTS decisions are reproducible and keyed by (seed, glider, decision)") {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <ratio>
 #include <string>
 #include <vector>
 
@@ -81,7 +82,11 @@ Decision decide_with(int batch, int playouts, std::uint64_t seed, const GliderSt
   MctsParams p;
   p.playouts = playouts;
   p.batch = batch;
-  Mcts<P, Glider, Tree> m(Glider{}, p, seed, 0);
+  if (batch == 1) {
+    Mcts<P, Glider, Tree> m(Glider{}, p, seed, 0);
+    return m.decide(s, predictor, 0.0, 0);
+  }
+  Mcts<P, Glider, Tree, HeldWind<>, Batched> m(Glider{}, p, seed, 0);
   return m.decide(s, predictor, 0.0, 0);
 }
 template <class P>
@@ -425,7 +430,7 @@ TEST_CASE("ReferenceRoulette: the uniform phase, the weights and the draw freque
       {"equal positive", {{0.2, 3}, {0.2, 2}}, 6, {e6, e6}, {e6, e6}},
   };
   const ReferenceRoulette<> now;
-  const ReferenceRoulette<1.0> old;
+  const ReferenceRoulette<std::ratio<1>> old;
   for (const Case& k : cases) {
     CAPTURE(k.what);
     for (const bool older : {false, true}) {

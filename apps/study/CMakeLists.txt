@@ -76,6 +76,27 @@ if(NOT SOARING_BUILD_TESTS)
   return()
 endif()
 
+# The command line read and checked without a run (read_command_line), and
+# the fuzz targets' seeds replayed (tests/fuzz/replay.cpp; libFuzzer runs
+# them in .ci/run): a broken invariant on a seed fails here too.
+add_executable(soaring_study_cli_tests tests/test_cli.cpp)
+target_include_directories(soaring_study_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(soaring_study_cli_tests PRIVATE soaring_doctest_main soaring_study_cli
+  doctest::doctest soaring_dev_flags)
+doctest_discover_tests(soaring_study_cli_tests
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+  PROPERTIES LABELS study)
+add_executable(soaring_fuzz_replay_cli "${PROJECT_SOURCE_DIR}/tests/fuzz/cli_fuzz.cpp"
+  "${PROJECT_SOURCE_DIR}/tests/fuzz/replay.cpp")
+target_link_libraries(soaring_fuzz_replay_cli PRIVATE soaring_study_cli soaring_dev_flags)
+add_executable(soaring_fuzz_replay_config "${PROJECT_SOURCE_DIR}/tests/fuzz/config_fuzz.cpp"
+  "${PROJECT_SOURCE_DIR}/tests/fuzz/replay.cpp")
+target_link_libraries(soaring_fuzz_replay_config PRIVATE soaring::study soaring_dev_flags)
+add_test(NAME fuzz.cli_seeds COMMAND soaring_fuzz_replay_cli "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds-cli"
+  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+add_test(NAME fuzz.config_seeds COMMAND soaring_fuzz_replay_config "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds")
+set_tests_properties(fuzz.cli_seeds fuzz.config_seeds PROPERTIES LABELS study)
+
 # ---------------------------------------------------------------------------
 # Program-level tests (label "study"), driven by study_test.cmake. A tiny
 # sweep: N = 8, 2 tau_c x (random, partial x 2 memories, full) x 2 fields =

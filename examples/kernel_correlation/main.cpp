@@ -11,7 +11,7 @@
 // Render them with
 //   /usr/bin/python3 examples/plots/kernel_correlation.py results/kernel_correlation docs/figures
 //
-//   kernel_correlation --output results/kernel_correlation          (~2 min on 2 cores)
+//   kernel_correlation --output results/kernel_correlation          (the figure's run)
 //   kernel_correlation --fields 16 --points 256 --output /tmp/kc     (a quick look)
 //
 // Empirical correlation at separation r and lag t: for every field and

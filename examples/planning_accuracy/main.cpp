@@ -56,11 +56,12 @@ struct Outcome {
   double seconds = 0.0;
 };
 
-// One decision of Mcts with the segment integrator Seg.
-template <class Seg, class P>
+// One decision of Mcts with the segment integrator Seg and the playout
+// schedule Play.
+template <class Seg, class Play = Sequential, class P>
 Outcome plan(const Glider& glider, const MctsParams& mp, std::uint64_t seed, std::uint64_t id,
              const GliderState& s, const P& predictor, double t) {
-  Mcts<P, Glider, Uct, Seg> m(glider, mp, seed, id);
+  Mcts<P, Glider, Uct, Seg, Play> m(glider, mp, seed, id);
   const auto c0 = std::chrono::steady_clock::now();
   Outcome o{m.decide(s, predictor, t, 0), 0.0};
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
@@ -87,11 +88,15 @@ struct Planners {
   template <class P>
   Outcome fast_plan(const Glider& g, std::uint64_t seed, std::uint64_t id, const GliderState& s,
                     const P& w, double t) const {
+    const auto with = [&]<class Seg>() {
+      if (fast.batch > 1) return plan<Seg, Batched>(g, fast, seed, id, s, w, t);
+      return plan<Seg>(g, fast, seed, id, s, w, t);
+    };
     const bool grid = fast.wind_grid.spacing > 0.0;
-    if (map && grid) return plan<HeldWind<MappedFlow, GridLookup>>(g, fast, seed, id, s, w, t);
-    if (map) return plan<HeldWind<MappedFlow>>(g, fast, seed, id, s, w, t);
-    if (grid) return plan<HeldWind<IntegratedFlow, GridLookup>>(g, fast, seed, id, s, w, t);
-    return plan<HeldWind<>>(g, fast, seed, id, s, w, t);
+    if (map && grid) return with.template operator()<HeldWind<MappedFlow, GridLookup>>();
+    if (map) return with.template operator()<HeldWind<MappedFlow>>();
+    if (grid) return with.template operator()<HeldWind<IntegratedFlow, GridLookup>>();
+    return with.template operator()<HeldWind<>>();
   }
 };
 

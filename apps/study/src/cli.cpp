@@ -66,16 +66,19 @@ std::string clock_text(double seconds) {
 // The program's messages: on rank 0, appended to `messages` when given (one
 // line each), else to stderr.
 struct Say {
-  const Ranks& ranks;
+  bool root;  // rank 0 (the one that speaks)
   std::string* messages;
 
   void operator()(const std::string& text) const {
-    if (!ranks.root())
+    if (!root)
       return;
+    // One line each, whatever the arguments held (a newline in a value
+    // is shown as \x0a).
+    const std::string line = detail::study::printable(text);
     if (messages != nullptr)
-      messages->append(text).push_back('\n');
+      messages->append(line).push_back('\n');
     else
-      std::fprintf(stderr, "study: %s\n", text.c_str());
+      std::fprintf(stderr, "study: %s\n", line.c_str());
   }
 };
 
@@ -311,14 +314,13 @@ bool flags_once(int argc, char** argv, const Say& say) {
 // Parses the command line and the config file. The exit code if the program
 // ends here (help printed, or CLI11's error said in the study's words), else
 // nothing.
-std::optional<int> parse_arguments(CLI::App& app, int argc, char** argv, const Ranks& ranks,
-                                   const Say& say) {
+std::optional<int> parse_arguments(CLI::App& app, int argc, char** argv, const Say& say) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return ranks.root() ? app.exit(e) : 0;
+    return say.root ? app.exit(e) : 0;
   } catch (const CLI::CallForAllHelp& e) {
-    return ranks.root() ? app.exit(e) : 0;
+    return say.root ? app.exit(e) : 0;
   } catch (const CLI::ConfigError& e) {
     // CLI11 says "INI was not able to parse <key>" for a key no option has.
     const std::string what = e.what(), prefix = "INI was not able to parse ";
@@ -327,6 +329,14 @@ std::optional<int> parse_arguments(CLI::App& app, int argc, char** argv, const R
           "' in the --config file (the keys are the long flags without --, see --help)");
     else
       say(what + " (in the --config file)");
+    return exit_config;
+  } catch (const CLI::ExtrasError&) {
+    // Arguments no flag takes: named in the study's words.
+    std::string extras;
+    for (const std::string& a : app.remaining())
+      extras += (extras.empty() ? "'" : " '") + a + "'";
+    say("soaring: invalid argument " + extras +
+        " (allowed: the flags of --help, each followed by its value; lists comma-separated)");
     return exit_config;
   } catch (const CLI::ArgumentMismatch& e) {
     say(std::string(e.what()) + " (an empty list or a missing value; see --help)");
@@ -719,22 +729,40 @@ int run_study(const StudyConfig& config, bool resume, long long stop_after, cons
   return ranks.root() ? write_summary(config, say, messages) : 0;
 }
 
-}  // namespace
-
-int cli(int argc, char** argv, std::string* messages) {
-  Ranks ranks(argc, argv);
-  const Say say{ranks, messages};
+// The command line and its --config files read and checked: the exit code
+// if the program ends here (help printed, or a key refused and said), else
+// nothing, with `keys`, `config` and `stop_after` set.
+std::optional<int> read_keys(int argc, char** argv, const Say& say, Keys& keys,
+                             StudyConfig& config, long long& stop_after) {
   CLI::App app{program_description};
-  Keys keys;
   add_keys(app, keys);
   if (!flags_once(argc, argv, say) || !config_files_ok(argc, argv, say))
     return exit_config;
-  if (const std::optional<int> code = parse_arguments(app, argc, argv, ranks, say))
-    return *code;
-  StudyConfig config;
-  long long stop_after = 0;
+  if (const std::optional<int> code = parse_arguments(app, argc, argv, say))
+    return code;
   if (!configure(app, keys, say, config, stop_after))
     return exit_config;
+  return std::nullopt;
+}
+
+}  // namespace
+
+CommandLine read_command_line(int argc, char** argv, std::string* messages) {
+  CommandLine out;
+  Keys keys;
+  long long stop_after = 0;
+  out.exit_code = read_keys(argc, argv, Say{true, messages}, keys, out.config, stop_after);
+  return out;
+}
+
+int cli(int argc, char** argv, std::string* messages) {
+  Ranks ranks(argc, argv);
+  const Say say{ranks.root(), messages};
+  Keys keys;
+  StudyConfig config;
+  long long stop_after = 0;
+  if (const std::optional<int> code = read_keys(argc, argv, say, keys, config, stop_after))
+    return *code;
   if (keys.status)
     return ranks.root() ? print_status(config, say) : 0;
   if (keys.dry_run)

@@ -38,12 +38,9 @@ struct MctsParams {
   int segment_steps = 1;
   SegmentMapParams map{};
   WindGridParams wind_grid{};
-  // Playouts in flight (docs/planning.md#batched-playouts): 1 is plain
-  // sequential UCT. With batch > 1 the planner selects `batch` leaves one
-  // after another, each descent counting the earlier ones of the batch as
-  // visits without a value (virtual visits), then flies their random
-  // completions interleaved (independent dependency chains for the CPU to
-  // overlap) and backs them up in order. Deterministic for any value.
+  // Playouts in flight for the Batched schedule (plan/mcts/playouts.hpp,
+  // docs/planning.md#batched-playouts); the default Sequential schedule
+  // requires 1.
   int batch = 1;
 
   void validate() const {

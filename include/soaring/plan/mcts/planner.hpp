@@ -22,6 +22,10 @@
 // and the straight-line midpoint position x + u dt / 2 (docs/planning.md
 // measures this against fine per-stage integration).
 //
+// Playouts (the type Play, mcts/playouts.hpp): one after another
+// (Sequential, plain UCT, the default) or MctsParams::batch in flight with
+// virtual visits (Batched).
+//
 // Storage: nodes live in one vector reused across decisions (no allocation
 // per playout once it has grown to the tree size); each node caches its end
 // state and end energy, so a playout integrates only the segments below the
@@ -52,13 +56,15 @@
 #include "soaring/dynamics/glider.hpp"
 #include "soaring/plan/concepts.hpp"
 #include "soaring/plan/mcts/params.hpp"
+#include "soaring/plan/mcts/playouts.hpp"
 #include "soaring/plan/mcts/segments.hpp"
 #include "soaring/plan/mcts/selection.hpp"
 #include "soaring/predict/concepts.hpp"
 
 namespace soaring {
 
-template <class P, class D = Glider, class Tree = Uct, class Seg = HeldWind<>>
+template <class P, class D = Glider, class Tree = Uct, class Seg = HeldWind<>,
+          class Play = Sequential>
 class Mcts {
   static_assert(Predictor<P>,
                 "Mcts<P, D>: P must model soaring::Predictor (observe, predict, variance)");
@@ -66,6 +72,9 @@ class Mcts {
                 "Mcts<P, D>: D must model soaring::Dynamics (dynamics/concepts.hpp)");
   static_assert(TreePolicy<Tree>,
                 "Mcts<P, D, Tree>: Tree must model soaring::TreePolicy (plan/mcts/selection.hpp)");
+  static_assert(PlayoutSchedule<Play>,
+                "Mcts<P, D, Tree, Seg, Play>: Play must model soaring::PlayoutSchedule "
+                "(plan/mcts/playouts.hpp)");
 
  public:
   using State = typename D::State;
@@ -74,6 +83,7 @@ class Mcts {
   using predictor_type = P;
   using tree_policy = Tree;
   using segment_policy = Seg;
+  using playout_schedule = Play;
 
   Mcts(const D& dynamics, const MctsParams& params, std::uint64_t seed, std::uint64_t glider)
       : dynamics_(dynamics),
@@ -83,7 +93,8 @@ class Mcts {
         glider_(glider),
         tree_(params_),
         interval_(dynamics_.scales().time_to_nd(dynamics_.decision_interval())),
-        segments_(dynamics_, params_, interval_) {}
+        segments_(dynamics_, params_, interval_),
+        playouts_(params_) {}
 
   [[nodiscard]] const MctsParams& params() const noexcept { return params_; }
   [[nodiscard]] const D& dynamics() const noexcept { return dynamics_; }
@@ -112,12 +123,7 @@ class Mcts {
     root.parent = -1;
     root.depth = 0;
 
-    if (params_.batch == 1) {
-      for (int p = 0; p < params_.playouts; ++p) playout(decision, static_cast<std::uint64_t>(p));
-    } else {
-      for (int p = 0; p < params_.playouts; p += params_.batch)
-        playout_batch(decision, p, std::min(params_.batch, params_.playouts - p));
-    }
+    playouts_.run(*this, decision, params_.playouts);
     // The search ran on hot_ and meta_; the nodes carry the statistics too.
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       nodes_[i].value = hot_[i].value;
@@ -306,15 +312,8 @@ class Mcts {
     return index;
   }
 
-  // The score of playout p's path as the running mean of every node on
-  // path[0, len).
-  void backup(const int* path, std::size_t len, double score) {
-    for (std::size_t i = 0; i < len; ++i) {
-      Hot& n = hot_[static_cast<std::size_t>(path[i])];
-      ++n.visits;
-      n.value = n.visits == 1 ? score : n.value + (score - n.value) / n.visits;
-    }
-  }
+  // ---- the search steps a playout schedule (the type Play) drives ----
+  friend typename Play::template Playouts<Mcts>;
 
   // Random completion of one playout to depth d: the state, the segment
   // index and the random words of one path below the tree.
@@ -325,6 +324,24 @@ class Mcts {
     int k = 0, j = 0;
     std::array<std::uint64_t, 4> words{};
   };
+
+  void clear_path() noexcept { path_.clear(); }
+  [[nodiscard]] const std::vector<int>& path() const noexcept { return path_; }
+  // Takes back the visits the descents since clear_path() counted.
+  void undo_virtual_visits() noexcept {
+    for (const int i : path_) --hot_[static_cast<std::size_t>(i)].visits;
+  }
+
+  void start_lane(Lane& l, int leaf, std::uint64_t p) {
+    const Node& n = nodes_[leaf];
+    l.x = n.state;
+    l.end_energy = n.end_energy;
+    l.p = p;
+    l.call = 0;
+    l.k = n.depth;
+    l.j = 0;
+  }
+  [[nodiscard]] bool lane_done(const Lane& l) const noexcept { return l.k >= params_.depth; }
 
   // One random move and one segment of a lane. One 32-bit uniform per move,
   // eight per Philox call; the pick floor(u32 * count / 2^32) is uniform to
@@ -341,53 +358,15 @@ class Mcts {
     ++l.j;
   }
 
-  void start_lane(Lane& l, int leaf, std::uint64_t p) {
-    const Node& n = nodes_[leaf];
-    l.x = n.state;
-    l.end_energy = n.end_energy;
-    l.p = p;
-    l.call = 0;
-    l.k = n.depth;
-    l.j = 0;
-  }
-
-  void playout(std::uint64_t decision, std::uint64_t p) {
-    path_.clear();
-    const int leaf = descend(false, decision, p);
-    Lane& l = lanes_[0];
-    start_lane(l, leaf, p);
-    while (l.k < params_.depth) lane_step(l, decision);
-    backup(path_.data(), path_.size(), l.end_energy - start_energy_);
-  }
-
-  // Playouts p0 .. p0 + count - 1 in flight together (MctsParams::batch):
-  // the same random moves per playout as sequentially, leaves chosen with
-  // the earlier ones of the batch as virtual visits.
-  void playout_batch(std::uint64_t decision, int p0, int count) {
-    path_.clear();
-    const auto n = static_cast<std::size_t>(count);
-    for (std::size_t b = 0; b < n; ++b) {
-      path_start_[b] = path_.size();
-      const std::uint64_t p = static_cast<std::uint64_t>(p0) + b;
-      const int leaf = descend(true, decision, p);
-      start_lane(lanes_[b], leaf, p);
+  // The score of the lane's completed playout, eps(end) - eps(start), as
+  // the running mean of every node on path[0, len).
+  void backup(const int* path, std::size_t len, const Lane& l) {
+    const double score = l.end_energy - start_energy_;
+    for (std::size_t i = 0; i < len; ++i) {
+      Hot& n = hot_[static_cast<std::size_t>(path[i])];
+      ++n.visits;
+      n.value = n.visits == 1 ? score : n.value + (score - n.value) / n.visits;
     }
-    path_start_[n] = path_.size();
-    // Undo the virtual visits; the backups below count each playout once.
-    for (const int i : path_) --hot_[static_cast<std::size_t>(i)].visits;
-    // Interleaved completions: one segment of every unfinished lane per round.
-    const int d = params_.depth;
-    for (bool busy = true; busy;) {
-      busy = false;
-      for (std::size_t b = 0; b < n; ++b)
-        if (lanes_[b].k < d) {
-          lane_step(lanes_[b], decision);
-          busy = true;
-        }
-    }
-    for (std::size_t b = 0; b < n; ++b)
-      backup(path_.data() + path_start_[b], path_start_[b + 1] - path_start_[b],
-             lanes_[b].end_energy - start_energy_);
   }
 
   D dynamics_;
@@ -412,8 +391,7 @@ class Mcts {
   std::vector<Hot> hot_;
   std::vector<Meta> meta_;
   std::vector<int> path_;  // the paths of the playouts in flight, one after another
-  std::array<std::size_t, MctsParams::max_batch + 1> path_start_{};
-  std::array<Lane, MctsParams::max_batch> lanes_{};
+  typename Play::template Playouts<Mcts> playouts_;
   double start_energy_ = 0.0;
   std::uint32_t stamp_ = 0;
   int chosen_ = -1;

@@ -41,14 +41,14 @@
 //     negative (a sinking glider) the draw is by 1 / sqrt(N_c) alone, which
 //     evens out the visits: the search spreads nearly uniformly over the
 //     children whatever their values.
-//   ReferenceRoulette<U = 0.5>: the authors' code's rule. Unvisited
+//   ReferenceRoulette<U = std::ratio<1, 2>>: the authors' code's rule. Unvisited
 //     children are not tried first: while at most one child has been
 //     visited, a child is drawn uniformly; otherwise by roulette with
 //       w_c = (V_c - V_min) / (max(FLT_MIN, V_max) - V_min) + 1 / sqrt(n)
 //     for a visited child (V_min, V_max over the visited children; the
 //     value term 0 when V_max = V_min > 0, where the expression is 0 / 0)
 //     and w_c = U + 1 / sqrt(n) for an unvisited one (U = 1 in an older
-//     revision: ReferenceRoulette<1.0>). A playout that reaches a new node
+//     revision: ReferenceRoulette<std::ratio<1>>). A playout that reaches a new node
 //     also adds one uniformly drawn child of it.
 // The proportional rules and the roulette ignore MctsParams::exploration.
 
@@ -57,6 +57,7 @@
 #include <concepts>
 #include <cstddef>
 #include <limits>
+#include <ratio>
 #include <vector>
 
 #include "soaring/dynamics/concepts.hpp"
@@ -190,11 +191,15 @@ struct ProportionalFltMin : detail::ProportionalDraw<ProportionalFltMin> {
   }
 };
 
-template <double Unvisited = 0.5>
+// Unvisited: the unvisited children's value term as a std::ratio (1/2, or
+// std::ratio<1> for the older revision; a ratio rather than a double
+// template argument, which not every C++20 compiler takes yet).
+template <class Unvisited = std::ratio<1, 2>>
 struct ReferenceRoulette {
   static constexpr bool tries_unvisited_first = false;
   static constexpr bool expands_random_child = true;
-  static constexpr double unvisited_weight = Unvisited;
+  static constexpr double unvisited_weight =
+      static_cast<double>(Unvisited::num) / static_cast<double>(Unvisited::den);
 
   ReferenceRoulette() = default;
   explicit ReferenceRoulette(const MctsParams&) {}
@@ -212,7 +217,7 @@ struct ReferenceRoulette {
     const double range = std::max(static_cast<double>(std::numeric_limits<float>::min()), hi) - lo;
     const double explore = 1.0 / std::sqrt(static_cast<double>(std::max(parent_visits, 1)));
     for (int c = 0; c < count; ++c)
-      w[c] = (ch[c].visits > 0 ? (range > 0.0 ? (ch[c].value - lo) / range : 0.0) : Unvisited) +
+      w[c] = (ch[c].visits > 0 ? (range > 0.0 ? (ch[c].value - lo) / range : 0.0) : unvisited_weight) +
              explore;
   }
 

@@ -288,13 +288,17 @@ class NewGlider {
   }
 
  private:
-  // f.template operator()<Mcts<P, D, Tree, Seg>>() with the spec's tree
-  // policy and segment integrator.
+  // f.template operator()<Mcts<P, D, Tree, Seg, Play>>() with the spec's
+  // tree policy, segment integrator and playout schedule.
   template <class P, class F>
   void with_planner(F&& f) const {
     with_tree_policy(spec_.tree_policy, [&]<class Tree>() {
-      with_segment_policy<D>(spec_.segment_map, spec_.planner.wind_grid.spacing,
-                             [&]<class Seg>() { f.template operator()<Mcts<P, D, Tree, Seg>>(); });
+      with_segment_policy<D>(
+          spec_.segment_map, spec_.planner.wind_grid.spacing, [&]<class Seg>() {
+            with_playout_schedule(spec_.planner.batch, [&]<class Play>() {
+              f.template operator()<Mcts<P, D, Tree, Seg, Play>>();
+            });
+          });
     });
   }
 

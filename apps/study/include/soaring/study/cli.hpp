@@ -31,9 +31,25 @@
 // not printed (they are in <out>/tables.md), and a failed task returns exit
 // code 1 instead of ending the process.
 
+#include <optional>
 #include <string>
 
+#include "soaring/study/config.hpp"
+
 namespace soaring::study {
+
+// What the command line and its --config files give, read and checked as
+// cli() reads and checks them, with nothing run and nothing written:
+// `exit_code` is set if cli() would end there (0: --help printed; 2: a key
+// refused, said as cli() says it, or appended to `messages`), else `config`
+// is the configuration it would run. Flags that choose what to do (--resume,
+// --status, --dry-run, --stop-after) are checked but not returned.
+struct CommandLine {
+  std::optional<int> exit_code;
+  StudyConfig config;
+};
+[[nodiscard]] CommandLine read_command_line(int argc, char** argv,
+                                            std::string* messages = nullptr);
 
 // The study program: parses the command line and the config file, runs the
 // tasks still to run (under MPI: spread over the ranks), writes the summary.

@@ -69,6 +69,13 @@ decltype(auto) with_segment_policy(bool segment_map, double wind_grid, F&& f) {
   return with_flow.template operator()<IntegratedFlow>();
 }
 
+// Calls f.template operator()<S>() with the playout schedule of the key
+// batch (plan/mcts/playouts.hpp): Sequential for 1, Batched for more.
+template <class F>
+decltype(auto) with_playout_schedule(int batch, F&& f) {
+  if (batch > 1) return f.template operator()<Batched>();
+  return f.template operator()<Sequential>();
+}
 
 // Parses "exact" or "euler-maruyama" (key field-update); throws naming it.
 [[nodiscard]] FieldUpdate parse_field_update(std::string_view s);
