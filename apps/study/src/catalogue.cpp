@@ -118,15 +118,22 @@ struct SailplaneModel {
   static constexpr const char* name = "sailplane";
   static constexpr const char* description =
       "a 15 m sailplane: parabolic polar, bank and c_L control, ~20-30 m/s (keys "
-      "sailplane-cd0, sailplane-k, wing-loading)";
+      "sailplane-cd0, sailplane-k, wing-loading, sailplane-cl-min, sailplane-cl-max)";
   static Sailplane make(const StudyConfig& c) { return Sailplane(c.sailplane_params()); }
   static double glide_climb(const Sailplane& s) {
     return s.steady_glide_velocity(s.start_lift_coefficient(), 0.0).z * s.scales().velocity;
   }
+  // The c_L range only when not the default (earlier runs' files unchanged).
   static std::string config_keys(const StudyConfig& c) {
+    const SailplaneParams d{};
+    std::string range;
+    if (c.sailplane.lift_coefficient_min != d.lift_coefficient_min)
+      range += "sailplane-cl-min = " + detail::study::shortest(c.sailplane.lift_coefficient_min) + "\n";
+    if (c.sailplane.lift_coefficient_max != d.lift_coefficient_max)
+      range += "sailplane-cl-max = " + detail::study::shortest(c.sailplane.lift_coefficient_max) + "\n";
     return "sailplane-cd0 = " + detail::study::shortest(c.sailplane.zero_lift_drag) +
            "\nsailplane-k = " + detail::study::shortest(c.sailplane.induced_drag_factor) +
-           "\nwing-loading = " + detail::study::shortest(c.sailplane.wing_loading) + "\n";
+           "\nwing-loading = " + detail::study::shortest(c.sailplane.wing_loading) + "\n" + range;
   }
 };
 

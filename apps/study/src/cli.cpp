@@ -119,7 +119,8 @@ std::string footer_text() {
 struct Keys {
   std::string preset = "paper";
   std::string dynamics, kernel;
-  double sailplane_cd0 = 0, sailplane_k = 0, wing_loading = 0;
+  double sailplane_cd0 = 0, sailplane_k = 0, wing_loading = 0, sailplane_cl_min = 0,
+         sailplane_cl_max = 0, decision_interval = 0, box = 0;
   std::vector<std::string> tau_c, memory_s, kinds;
   std::string fields, gliders, n, playouts, depth, threads, batch, seed, planner_seed, stop_after;
   double duration = 0, t0 = 0, t1 = 0, sigma = 0, record_interval = 0, wind_grid = 0;
@@ -154,6 +155,14 @@ void add_dynamics_keys(CLI::App& app, Keys& k) {
                  "0.0165)");
   app.add_option("--wing-loading", k.wing_loading,
                  "sailplane wing loading m/S [kg/m^2] (default 35)");
+  app.add_option("--sailplane-cl-min", k.sailplane_cl_min,
+                 "sailplane's smallest lift coefficient (default 0.3; levels 0.1 apart)");
+  app.add_option("--sailplane-cl-max", k.sailplane_cl_max,
+                 "sailplane's largest lift coefficient (default 1.4); equal to "
+                 "--sailplane-cl-min: bank moves only, at that c_L");
+  app.add_option("--decision-interval", k.decision_interval,
+                 "seconds between decisions, a multiple of the 0.05 s step (preset: 0.5 / 1); "
+                 "the planner's horizon is depth + 1 intervals");
 }
 
 // The sweep's lists, its size, the flight and fit window, the wind.
@@ -182,6 +191,9 @@ void add_sweep_keys(CLI::App& app, Keys& k) {
   app.add_option("--sigma", k.sigma,
                  "per-component RMS wind [m/s] (default 1, as the reference code; "
                  "the published text's \"0.5 m/s\" is --sigma 0.5)");
+  app.add_option("--box", k.box,
+                 "side of the periodic box [m] (default 500); the same resolution in a "
+                 "larger box needs n scaled with it");
 }
 
 // The planner: its size, its speed-ups, its move and tree policy.
@@ -375,6 +387,14 @@ void apply_experiment_keys(const CLI::App& app, const Keys& k, StudyConfig& conf
     config.sailplane.induced_drag_factor = k.sailplane_k;
   if (given("--wing-loading"))
     config.sailplane.wing_loading = k.wing_loading;
+  if (given("--sailplane-cl-min"))
+    config.sailplane.lift_coefficient_min = k.sailplane_cl_min;
+  if (given("--sailplane-cl-max"))
+    config.sailplane.lift_coefficient_max = k.sailplane_cl_max;
+  if (given("--decision-interval"))
+    config.glider.decision_interval = k.decision_interval;
+  if (given("--box"))
+    config.box = k.box;
   if (given("--tau-c"))
     config.tau_c = parse_number_list(k.tau_c, "tau-c", true);
   if (given("--memory"))

@@ -196,6 +196,7 @@ WindParams StudyConfig::wind(double tau, std::uint64_t field_seed) const {
   WindParams p;
   p.n = n;
   p.sigma = sigma;
+  p.box_size = box;
   p.tau_c = tau;
   p.seed = field_seed;
   p.scales = glider.scales;
@@ -246,6 +247,16 @@ void StudyConfig::validate() const {
   require(n >= 4 && n <= 512 && n % 2 == 0, "n", n, "an even integer in [4, 512]");
   require(std::isfinite(sigma) && sigma >= 0.0 && sigma <= max_sigma, "sigma", sigma,
           "m/s in [0, " + shortest(max_sigma) + "]");
+  require(std::isfinite(box) && box >= min_box && box <= max_box, "box", box,
+          "metres in [" + shortest(min_box) + ", " + shortest(max_box) + "]");
+  {
+    const double di = glider.decision_interval, steps = di / glider.dt;
+    require(std::isfinite(di) && di > 0.0 && di <= max_decision_interval &&
+                std::abs(steps - std::round(steps)) < 1e-9 * std::max(1.0, steps),
+            "decision-interval", di,
+            "seconds in (0, " + shortest(max_decision_interval) +
+                "], a multiple of the integration step " + shortest(glider.dt) + " s");
+  }
   require(planner.playouts >= 1 && planner.playouts <= MctsParams::max_playouts, "playouts",
           planner.playouts, "an integer in [1, " + std::to_string(MctsParams::max_playouts) + "]");
   require(planner.depth >= 1 && planner.depth <= 200, "depth", planner.depth,
@@ -325,6 +336,16 @@ void StudyConfig::validate() const {
           "a finite number >= 0 (k of c_D = c_D0 + k c_L^2)");
   require(std::isfinite(sailplane.wing_loading) && sailplane.wing_loading > 0.0, "wing-loading",
           sailplane.wing_loading, "a finite number > 0 [kg/m^2]");
+  const double cl_lo = sailplane.lift_coefficient_min, cl_hi = sailplane.lift_coefficient_max;
+  require(std::isfinite(cl_lo) && cl_lo > 0.0 && cl_lo <= max_lift_coefficient,
+          "sailplane-cl-min", cl_lo, "c_L in (0, " + shortest(max_lift_coefficient) + "]");
+  const double cl_steps = (cl_hi - cl_lo) / sailplane.lift_coefficient_step;
+  require(std::isfinite(cl_hi) && cl_hi >= cl_lo && cl_hi <= max_lift_coefficient &&
+              std::abs(cl_steps - std::round(cl_steps)) < 1e-9,
+          "sailplane-cl-max", cl_hi,
+          "c_L in [sailplane-cl-min = " + shortest(cl_lo) + ", " +
+              shortest(max_lift_coefficient) + "], sailplane-cl-min + a whole number of " +
+              shortest(sailplane.lift_coefficient_step) + " steps");
   require(field_update == FieldUpdate::exact || field_update == FieldUpdate::euler_maruyama,
           "field-update", static_cast<int>(field_update), "exact or euler-maruyama");
   // Euler-Maruyama steps must be shorter than every mode's time scale

@@ -194,10 +194,15 @@ std::string to_toml(const StudyConfig& c) {
     planner_keys += "series = false\n";
   if (c.planner_seed)
     planner_keys += "planner-seed = " + std::to_string(*c.planner_seed) + "\n";
-  // The wind's update only when not the exact default (the same reason).
+  // The wind's update and box, the decision interval, only when not the
+  // default (the same reason).
   std::string wind_keys;
   if (c.field_update != FieldUpdate::exact)
     wind_keys = "field-update = \"" + std::string(field_update_name(c.field_update)) + "\"\n";
+  if (c.box != StudyConfig{}.box)
+    wind_keys += "box = " + detail::study::shortest(c.box) + "\n";
+  if (c.glider.decision_interval != StudyConfig::from_preset(c.preset).glider.decision_interval)
+    wind_keys += "decision-interval = " + detail::study::shortest(c.glider.decision_interval) + "\n";
   // The dynamics model and its keys only when not the glider, the kernel
   // only when not Kolmogorov's (the same reason).
   std::string dynamics_keys;

@@ -195,6 +195,23 @@ TEST_CASE("study config: each bad value is rejected naming its key") {
       {"sailplane-k negative", [](StudyConfig& c) { c.sailplane.induced_drag_factor = -0.01; },
        "sailplane-k"},
       {"wing-loading 0", [](StudyConfig& c) { c.sailplane.wing_loading = 0.0; }, "wing-loading"},
+      {"sailplane-cl-min 0", [](StudyConfig& c) { c.sailplane.lift_coefficient_min = 0.0; },
+       "sailplane-cl-min"},
+      {"sailplane-cl-max below the min",
+       [](StudyConfig& c) { c.sailplane.lift_coefficient_max = 0.2; }, "sailplane-cl-max"},
+      {"sailplane-cl-max 5", [](StudyConfig& c) { c.sailplane.lift_coefficient_max = 5.0; },
+       "sailplane-cl-max"},
+      {"sailplane-cl-max off the 0.1 steps",
+       [](StudyConfig& c) { c.sailplane.lift_coefficient_max = 1.35; }, "sailplane-cl-max"},
+      {"box 0", [](StudyConfig& c) { c.box = 0.0; }, "box"},
+      {"box 1e9", [](StudyConfig& c) { c.box = 1e9; }, "box"},
+      {"box nan", [](StudyConfig& c) { c.box = std::nan(""); }, "box"},
+      {"decision-interval 0", [](StudyConfig& c) { c.glider.decision_interval = 0.0; },
+       "decision-interval"},
+      {"decision-interval off the step",
+       [](StudyConfig& c) { c.glider.decision_interval = 0.52; }, "decision-interval"},
+      {"decision-interval 1 h", [](StudyConfig& c) { c.glider.decision_interval = 3600.0; },
+       "decision-interval"},
       {"empty out", [](StudyConfig& c) { c.out = ""; }, "out"},
       {"duration 1e12 s", [](StudyConfig& c) { c.duration = 1e12; }, "duration"},
       {"fields beyond 10^6", [](StudyConfig& c) { c.fields = 2000000; }, "fields"},
@@ -805,9 +822,53 @@ TEST_CASE("study dynamics: the key selects a registered model; an unknown value 
   CHECK(r.sailplane_params().decision_interval == 1.0);
   CHECK(r.sailplane_params().scales.gravity() == doctest::Approx(9.80665));
   CHECK(r.sailplane_params().wing_loading == 35.0);
-  // The sailplane's own checks run for a sailplane study.
+  // A c_L range off the 0.1 levels is refused naming the study's key.
   c.sailplane.lift_coefficient_max = 1.45;
-  CHECK(rejected_key(c) == "SailplaneParams.lift_coefficient_max");
+  CHECK(rejected_key(c) == "sailplane-cl-max");
+}
+
+TEST_CASE("study box, decision-interval and the sailplane's c_L range: in config.toml only when "
+          "not the default, and flown") {
+  StudyConfig c = tiny();
+  const std::string plain = to_toml(c);
+  for (const char* key : {"box", "decision-interval", "sailplane-cl"}) {
+    CAPTURE(key);
+    CHECK(plain.find(std::string("\n") + key) == std::string::npos);
+  }
+  // The box is the field's.
+  c.box = 2000.0;
+  CHECK(rejected_key(c) == "");
+  CHECK(c.wind(16.0, 1).box_size == 2000.0);
+  CHECK(to_toml(c).find("\nbox = 2000\n") != std::string::npos);
+  // The decision interval is both models' and sets the planner's horizon.
+  c.glider.decision_interval = 1.25;
+  CHECK(rejected_key(c) == "");
+  CHECK(to_toml(c).find("\ndecision-interval = 1.25\n") != std::string::npos);
+  CHECK(c.sailplane_params().decision_interval == 1.25);
+  // The reference preset's own interval (1 s) is not written.
+  StudyConfig r = StudyConfig::reference();
+  CHECK(to_toml(r).find("decision-interval") == std::string::npos);
+  // Bank moves only: one lift level, so every move the sailplane offers
+  // keeps c_L (0.8, its start), and the keys are recorded.
+  StudyConfig s = tiny();
+  s.dynamics = "sailplane";
+  s.sailplane.lift_coefficient_min = 0.8;
+  s.sailplane.lift_coefficient_max = 0.8;
+  CHECK(rejected_key(s) == "");
+  const Sailplane bank_only(s.sailplane_params());
+  CHECK(bank_only.start_lift_coefficient() == doctest::Approx(0.8));
+  const SailplaneState start =
+      start_state(bank_only, Vec3{}, 0.0, InitialCondition::paper, 0.0);
+  const Moves m = bank_only.moves(start);
+  CHECK(m.count == 3);
+  for (int i = 0; i < m.count; ++i) {
+    SailplaneState x = start;
+    bank_only.apply(x, m.move[static_cast<std::size_t>(i)]);
+    CHECK(x.lift_coefficient == start.lift_coefficient);
+  }
+  const std::string toml = to_toml(s);
+  CHECK(toml.find("\nsailplane-cl-min = 0.8\n") != std::string::npos);
+  CHECK(toml.find("\nsailplane-cl-max = 0.8\n") != std::string::npos);
 }
 
 TEST_CASE("the planner's approximations are written to config.toml only when on") {

@@ -106,6 +106,10 @@ struct StudyConfig {
   double t1 = 500.0;        // s, its end (<= duration)
   int n = 64;               // Fourier modes per axis
   double sigma = 1.0;       // per-component RMS wind [m/s]
+  // Key box: the periodic box's side [m]; n modes per axis resolve
+  // wavelengths down to 2 box / n (the same resolution in a 4x box needs
+  // 4x n), and the largest eddy, k_min, scales with 1 / box.
+  double box = 500.0;
   std::uint64_t seed = 1;
   // Key planner-seed: when set, the seed of the planners' and random
   // pilots' noise (playout moves, tree-policy draws, random moves) instead of
@@ -128,12 +132,16 @@ struct StudyConfig {
   // Ornstein-Uhlenbeck, or the reference code's Euler-Maruyama step;
   // docs/wind.md#field-updates).
   FieldUpdate field_update = FieldUpdate::exact;
-  // The sailplane's polar and wing loading (keys sailplane-cd0, sailplane-k,
-  // wing-loading); its bank control and timing are the preset's, those of
-  // `glider` (sailplane_params()).
+  // The sailplane's polar, wing loading and lift-coefficient range (keys
+  // sailplane-cd0, sailplane-k, wing-loading, sailplane-cl-min,
+  // sailplane-cl-max: equal, the moves are bank moves only, at that c_L);
+  // its bank control and timing are the preset's, those of `glider`
+  // (sailplane_params()).
   SailplaneParams sailplane{};
-  // From the preset (no keys of their own).
-  GliderParams glider{};  // decision interval, dt, coefficients, scales; the timing of both models
+  // From the preset; the decision interval also the key decision-interval
+  // [s], a multiple of dt (the timing of both models: the planner's
+  // horizon is depth + 1 intervals).
+  GliderParams glider{};  // decision interval, dt, coefficients, scales
   MctsParams planner{};   // keys depth, playouts, choice, reuse-subtree, batch,
                           // wind-grid (wind_grid.spacing)
   bool segment_map = false;  // key segment-map (MappedFlow segments)
@@ -165,6 +173,12 @@ struct StudyConfig {
   // no longer resolving the accelerations in the gusts
   // (docs/reproducing.md#limits).
   static constexpr double max_sigma = 5.0;
+  // Key box [m]: from two lattice spacings of the default field to 200x it.
+  static constexpr double min_box = 10.0, max_box = 100000.0;
+  // Key decision-interval [s]: a minute (the study's is 0.5 s).
+  static constexpr double max_decision_interval = 60.0;
+  // Keys sailplane-cl-min, sailplane-cl-max: beyond any wing's c_L_max.
+  static constexpr double max_lift_coefficient = 3.0;
 
   // Configurations of the sweep: per tau_c, one per kind (one per memory for
   // a kind that uses it).
