@@ -235,3 +235,30 @@ TEST_CASE("bad glider parameters and states throw soaring::invalid_argument") {
   s.position.x = nan;
   CHECK_THROWS_AS(g.validate(s), soaring::invalid_argument);
 }
+
+TEST_CASE("a move or a bank far outside its range is refused, not undefined") {
+  const Glider g;
+  const GliderState level;
+  // |INT_MIN| has no int: the move range is tested without abs().
+  CHECK_FALSE(g.allowed(level, std::numeric_limits<int>::min()));
+  CHECK(g.hold(level, std::numeric_limits<int>::min()) == 0);
+  CHECK_THROWS_AS(
+      [&] {
+        GliderState s;
+        g.apply(s, std::numeric_limits<int>::min());
+      }(),
+      soaring::invalid_argument);
+  // A bank of -2^31 steps was level INT_MIN, whose table index lay 2^31
+  // entries before the table (a crash in step()); any bank beyond +-10^9
+  // steps (or NaN) is now a level of +-10^9, far outside the limit.
+  const double step = GliderParams{}.bank_step();
+  for (double bank : {-2147483648.0 * step, 1e300, -1e300, std::nan("")}) {
+    GliderState s;
+    s.bank = bank;
+    CHECK(g.moves(s).view().empty());
+    CHECK_FALSE(g.allowed(s, 0));
+    CHECK((g.control_index(s) < 0 || g.control_index(s) >= g.control_count()));
+    const GliderState next = g.step(s, 0.0, 0.05, still_air);
+    CHECK((next.bank == s.bank || std::isnan(s.bank)));
+  }
+}

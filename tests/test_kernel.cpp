@@ -566,6 +566,19 @@ TEST_CASE("Kernels reject bad parameters with soaring::invalid_argument") {
   // Non-finite separations in the exact kernel are not errors: NaN in, NaN out.
   CHECK(std::isnan(k.quadrature(nan, 1.0)));
   CHECK(k.quadrature(inf, 0.0) == 0.0);
+  // Finite separations beyond max_separation() (10^5 half periods of
+  // sin(k_max r)) are: the quadrature's pieces and the rule's panels would
+  // take hours (at 1e300 neither loop ended).
+  CHECK(k.max_separation() == doctest::Approx(1e5 * std::numbers::pi / k.kmax()));
+  for (double r : {2.0 * k.max_separation(), 1e300, -1e300}) {
+    expect_error([&] { (void)k.quadrature(r, 0.0); }, "KolmogorovKernel::quadrature r");
+    expect_error([&] { (void)k(r, 1.0); }, "KolmogorovKernel::quadrature r");
+    expect_error([&] { (void)k.spectral_rule(std::abs(r)); },
+                 "KolmogorovKernel::spectral_rule r_limit");
+  }
+  std::vector<double> far = {1e300}, one = {0.0}, cell(1);
+  expect_error([&] { k.evaluate_grid(far, one, cell); },
+               "KolmogorovKernel::spectral_rule r_limit");
 }
 
 TEST_CASE("Squared-exponential kernel") {

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -421,6 +422,17 @@ TEST_CASE("bad wind parameters throw soaring::invalid_argument naming the parame
   CHECK(w.steps() == 0);  // a rejected step changes nothing
   CHECK(w.time() == 0.0);
   CHECK_THROWS_AS((void)w.coefficient(3, 1, 0, 0), soaring::invalid_argument);
+  // Lattice vectors of any ints: |n|^2 in 64 bits (46341^2 overflowed an int
+  // to a negative shell index, read before the spectrum's table), and no
+  // negation of INT_MIN.
+  constexpr int big = std::numeric_limits<int>::max(), small = std::numeric_limits<int>::min();
+  const double top = w.mode_time_scale(4, 4, 4);  // beyond k = 3: the largest shell's
+  for (const std::array<int, 3>& n : {std::array<int, 3>{46341, 0, 0}, {big, big, big},
+                                      {small, small, small}, {small, 0, 0}, {0, 0, big}}) {
+    CHECK(w.mode_variance(n[0], n[1], n[2]) == 0.0);
+    CHECK(w.mode_time_scale(n[0], n[1], n[2]) == top);
+    CHECK(w.coefficient(0, n[0], n[1], n[2]) == std::complex<double>{});
+  }
   // Limits that are allowed: N = 4 and N = 512 validate; sigma = 0 gives a calm field.
   WindParams p;
   p.n = 4;

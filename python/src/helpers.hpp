@@ -22,6 +22,7 @@
 #include <any>
 #include <cstddef>
 #include <cstring>
+#include <exception>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,6 +50,33 @@ std::vector<Vec3> as_points(const py::handle& obj, const std::string& name, bool
 Vec3 as_vec3(const py::handle& obj, const std::string& name);
 // Values of any shape, flattened.
 std::vector<double> as_values(const py::handle& obj, const std::string& name);
+
+// body(i) for i in [0, n), on OpenMP's threads when n >= parallel_from. No
+// exception may leave an OpenMP region (the process would abort): the body's,
+// of the lowest index, is raised after the loop.
+template <class F>
+void parallel_for(std::ptrdiff_t n, std::ptrdiff_t parallel_from, F body) {
+  std::exception_ptr error;
+  std::ptrdiff_t first = n;
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (n >= parallel_from)
+#endif
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    try {
+      body(i);
+    } catch (...) {
+#if defined(_OPENMP)
+#pragma omp critical(soaring_python_parallel_for)
+#endif
+      if (i < first) {
+        first = i;
+        error = std::current_exception();
+      }
+    }
+  }
+  (void)parallel_from;
+  if (error) std::rethrow_exception(error);
+}
 
 // (n, 3) array of `v` (or (3,) when `single`).
 py::array_t<double> to_array(std::span<const Vec3> v, bool single = false);

@@ -47,10 +47,8 @@ py::object broadcast_eval(const py::handle& r, const py::handle& t, const std::s
   const auto n = static_cast<std::ptrdiff_t>(rb.size());
   {
     py::gil_scoped_release release;
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) >= parallel_from)
-#endif
-    for (std::ptrdiff_t i = 0; i < n; ++i) o[i] = f(rd[i], td[i]);
+    parallel_for(n, static_cast<std::ptrdiff_t>(parallel_from),
+                 [&](std::ptrdiff_t i) { o[i] = f(rd[i], td[i]); });
   }
   return out;
 }
@@ -114,19 +112,13 @@ struct GpImpl final : AnyGp {
   void observe(double t, const Vec3& x, const Vec3& w) override { gp.observe(t, x, w); }
   void predict(std::span<const double> t, std::span<const Vec3> x,
                std::span<Vec3> out) const override {
-    const auto n = static_cast<std::ptrdiff_t>(x.size());
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (n >= 256)
-#endif
-    for (std::ptrdiff_t i = 0; i < n; ++i) out[i] = gp.predict(t[i], x[i]);
+    parallel_for(static_cast<std::ptrdiff_t>(x.size()), 256,
+                 [&](std::ptrdiff_t i) { out[i] = gp.predict(t[i], x[i]); });
   }
   void variance(std::span<const double> t, std::span<const Vec3> x,
                 std::span<double> out) const override {
-    const auto n = static_cast<std::ptrdiff_t>(x.size());
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (n >= 128)
-#endif
-    for (std::ptrdiff_t i = 0; i < n; ++i) out[i] = gp.variance(t[i], x[i]);
+    parallel_for(static_cast<std::ptrdiff_t>(x.size()), 128,
+                 [&](std::ptrdiff_t i) { out[i] = gp.variance(t[i], x[i]); });
   }
   [[nodiscard]] int size() const override { return gp.size(); }
   [[nodiscard]] int capacity() const override { return gp.capacity(); }
@@ -228,6 +220,8 @@ void bind_kernels(py::module_& m) {
           py::arg("rs"), py::arg("ts"), "out[i, j] = K(rs[i], ts[j]) (the spectral rule).")
       .def_property_readonly("kmin", &KolmogorovKernel::kmin)
       .def_property_readonly("kmax", &KolmogorovKernel::kmax)
+      .def_property_readonly("max_separation", &KolmogorovKernel::max_separation,
+                             "the largest |r| of quadrature() and evaluate_grid() (l_c)")
       .def_property_readonly("tau_c", &KolmogorovKernel::tau_c)
       .def_property_readonly("normalisation", &KolmogorovKernel::normalisation)
       .def_property_readonly("box_length", &KolmogorovKernel::box_length)

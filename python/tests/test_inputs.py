@@ -3,7 +3,8 @@ before any work, with one message naming its parameter (soaring.InvalidArgument
 or ValueError), and the environments' step() must take exactly the actions
 their action_space contains. Also Ctrl-C in a long flight, the vector
 environment's autoreset, the environments' spec, and the message of an
-interpreter without NumPy."""
+interpreter without NumPy, and values far outside a range that crashed or
+hung the library."""
 
 import os
 import signal
@@ -176,3 +177,51 @@ def test_an_interpreter_without_numpy_is_told_so(tmp_path):
     assert out.returncode != 0
     assert "soaring needs NumPy" in out.stderr, out.stderr
     assert "python3-numpy" in out.stderr
+
+
+def run_python(code, timeout=120):
+    """Runs `code` in a fresh interpreter (a crash or a hang is its own)."""
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_values_far_outside_a_range_do_not_crash():
+    # A bank of -2^31 steps indexed 2^31 entries before the bank table (a
+    # segmentation fault in step()); |n|^2 of a lattice vector overflowed an
+    # int to a negative shell index (mode_variance(46341, 0, 0)).
+    out = run_python("""
+        import math, soaring
+        g = soaring.Glider()
+        s = soaring.GliderState(bank=-2147483648 * math.radians(g.params.bank_step_deg))
+        assert g.moves(s) == [] and not g.allowed(s, 0)
+        print(g.step(s, 0.0, 0.05, (0.0, 0.0, 0.0)).bank == s.bank)
+        assert not g.allowed(soaring.GliderState(), -2**31)
+        w = soaring.FourierWind(soaring.WindParams(n=8))
+        print(w.mode_variance(46341, 0, 0), w.mode_variance(2**31 - 1, 2**31 - 1, -2**31))
+        print(w.mode_time_scale(46341, 46341, 0) == w.mode_time_scale(4, 4, 4))
+        print(w.coefficient(0, -2**31, 0, 0))
+    """)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["True", "0.0", "0.0", "True", "0j"]
+
+
+def test_kolmogorov_separations_beyond_its_limit_are_refused():
+    # The quadrature split the integral at every zero of sinc(k r): at
+    # r = 1e300 its loop never ended, and an exception inside the OpenMP loop
+    # over an array aborted the interpreter.
+    out = run_python("""
+        import numpy as np, soaring
+        k = soaring.KolmogorovKernel(soaring.WindParams(n=8))
+        for call in (lambda: k(1e300, 0.0), lambda: k.quadrature(np.full(40, 1e300), 0.0),
+                     lambda: k.evaluate_grid([1e300], [0.0]),
+                     lambda: k(np.array([0.5, 2 * k.max_separation]), 0.0)):
+            try:
+                call()
+            except soaring.InvalidArgument as e:
+                print(e.parameter)
+        print(k(np.inf, 0.0), abs(k.quadrature(0.5, 0.0) - k(0.5, 0.0)) < 1e-15)
+    """, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["KolmogorovKernel::quadrature", "r"] * 2 + [
+        "KolmogorovKernel::spectral_rule", "r_limit", "KolmogorovKernel::quadrature", "r", "0.0",
+        "True"]

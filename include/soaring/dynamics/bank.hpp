@@ -79,11 +79,21 @@ inline Moves allowed_moves(int level, int max_level) noexcept {
   return m;
 }
 
+// floor(x) as an int, x clamped to +-10^9 first (NaN: -10^9), so a bank or
+// a lift coefficient far outside its range (a state given from Python) is a
+// level far outside the range rather than an undefined conversion.
+inline int clamped_floor(double x) noexcept {
+  double y = std::floor(x);
+  y = y > -1e9 ? y : -1e9;  // NaN too
+  y = y < 1e9 ? y : 1e9;
+  return static_cast<int>(y);
+}
+
 // Bank level (in steps) of a bank angle [rad] on a step [rad], rounded to
 // the nearest (floor(x + 1/2) compiles to one rounding instruction, where
 // lround is a library call; the planner asks at every segment).
 inline int bank_level(double bank, double step) noexcept {
-  return static_cast<int>(std::floor(bank / step + 0.5));
+  return clamped_floor(bank / step + 0.5);
 }
 template <class S>
   requires requires(const S& s) { s.bank; }
@@ -109,12 +119,13 @@ class BankTrigTable {
   }
   // floor(bank / step + 1/2) with the division done once.
   [[nodiscard]] int level(double bank) const noexcept {
-    return static_cast<int>(std::floor(bank * inv_step_ + 0.5));
+    return clamped_floor(bank * inv_step_ + 0.5);
   }
   [[nodiscard]] int max_level() const noexcept { return max_; }
   [[nodiscard]] BankTrig operator()(double bank) const noexcept {
     const int l = level(bank);
-    if (std::abs(l) <= max_ && l * step_ == bank) return table_[static_cast<std::size_t>(l + max_)];
+    if (l >= -max_ && l <= max_ && l * step_ == bank)
+      return table_[static_cast<std::size_t>(l + max_)];
     return {std::cos(bank), std::sin(bank)};
   }
 

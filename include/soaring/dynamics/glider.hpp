@@ -114,7 +114,7 @@ class Glider {
   }
   [[nodiscard]] Moves all_moves() const noexcept { return allowed_moves(0, 1); }
   [[nodiscard]] bool allowed(const GliderState& s, int move) const noexcept {
-    return std::abs(move) <= 1 && std::abs(level(s) + move) <= max_level_;
+    return move >= -1 && move <= 1 && std::abs(level(s) + move) <= max_level_;
   }
   // A move that would leave the limit holds the bank.
   [[nodiscard]] int hold(const GliderState& s, int move) const noexcept {

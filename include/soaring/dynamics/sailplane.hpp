@@ -305,8 +305,8 @@ class Sailplane {
   }
   // The lift level 0 .. lift_levels - 1 of the state's c_L.
   [[nodiscard]] int lift_level(const SailplaneState& s) const noexcept {
-    return static_cast<int>(std::floor(
-        (s.lift_coefficient - params_.lift_coefficient_min) / params_.lift_coefficient_step + 0.5));
+    return clamped_floor(
+        (s.lift_coefficient - params_.lift_coefficient_min) / params_.lift_coefficient_step + 0.5);
   }
   [[nodiscard]] double bank(const SailplaneState& s) const noexcept { return s.bank; }
   [[nodiscard]] double lift_coefficient(const SailplaneState& s) const noexcept {

@@ -167,6 +167,12 @@ class KolmogorovKernel {
   // half a period of sin(k r) (phase pi) and 0.25 in ln k, where 10 points
   // integrate to ~1e-19 relative (error ~ (pi/2)^20 (10!)^4 2^21 / (21 (20!)^3)).
   static constexpr int rule_points = 10;
+  // The exact evaluators (quadrature, spectral_rule) take separations up to
+  // max_separation(): sin(k r) has at most this many half periods below
+  // k_max (the planner's tables reach a few thousand). Beyond, the
+  // quadrature's pieces and the rule's panels would not fit in time or memory
+  // (near 1e16 l_c a zero step is lost in rounding and neither ends).
+  static constexpr double max_half_periods = 1e5;
 
   explicit KolmogorovKernel(const WindParams& params) : params_((params.validate(), params)) {
     const Scales& s = params_.scales;
@@ -212,6 +218,8 @@ class KolmogorovKernel {
       return 0.0;
     if (std::isinf(r))
       return 0.0;
+    if (r > max_separation()) [[unlikely]]
+      separation_error("KolmogorovKernel::quadrature r", r);
     const double rate = t / tau_c_;  // 0 when frozen
     const auto f = [r, rate](double u) {
       const double k = std::exp(u);
@@ -275,6 +283,8 @@ class KolmogorovKernel {
   [[nodiscard]] SpectralSum spectral_rule(double r_limit) const {
     detail::require(std::isfinite(r_limit) && r_limit >= 0.0,
                     "KolmogorovKernel::spectral_rule r_limit", r_limit, "a finite number >= 0");
+    if (r_limit > max_separation()) [[unlikely]]
+      separation_error("KolmogorovKernel::spectral_rule r_limit", r_limit);
     const auto& x = boost::math::quadrature::gauss<double, rule_points>::abscissa();
     const auto& wx = boost::math::quadrature::gauss<double, rule_points>::weights();
     std::vector<double> k, w, a;
@@ -321,6 +331,10 @@ class KolmogorovKernel {
 
   [[nodiscard]] double kmin() const noexcept { return kmin_; }
   [[nodiscard]] double kmax() const noexcept { return kmax_; }
+  // max_half_periods half periods of sin(k_max r) (l_c).
+  [[nodiscard]] double max_separation() const noexcept {
+    return max_half_periods * std::numbers::pi / kmax_;
+  }
   // tau_c in t_c (infinity when frozen) and tau(k) = tau_c k^(-2/3).
   [[nodiscard]] double tau_c() const noexcept { return tau_c_; }
   [[nodiscard]] double time_scale(double k) const noexcept {
@@ -334,6 +348,12 @@ class KolmogorovKernel {
   [[nodiscard]] const Scales& scales() const noexcept { return params_.scales; }
 
  private:
+  [[noreturn]] void separation_error(const char* parameter, double r) const {
+    detail::throw_invalid(parameter, r,
+                          "|r| <= max_separation() = " + detail::to_text(max_separation()) +
+                              " (10^5 half periods of sin(k_max r))");
+  }
+
   WindParams params_;
   double box_ = 1.0, kmin_ = 0.0, kmax_ = 0.0, tau_c_ = 0.0, variance_ = 0.0, norm_ = 0.0;
   double s1_ = 0.0, s2_ = 0.0;

@@ -184,6 +184,9 @@ class FourierWind {
   [[nodiscard]] std::complex<double> coefficient(int component, int nx, int ny, int nz) const {
     detail::require(component >= 0 && component < 3, "FourierWind::coefficient component",
                     component, "0, 1 or 2");
+    // Outside the lattice (and no negation of INT_MIN below).
+    const int n = params_.n;
+    if (nx < -n || nx > n || ny < -n || ny > n || nz < -n || nz > n) return {0.0, 0.0};
     bool conjugate = false;
     if (nz < 0 || (nz == 0 && (ny < 0 || (ny == 0 && nx < 0)))) {
       nx = -nx;
@@ -195,13 +198,17 @@ class FourierWind {
     const std::size_t i = lattice_.index(nx, ny, nz);
     return {re_[component][i], conjugate ? -im_[component][i] : im_[component][i]};
   }
-  // P_n = E|c_n|^2 and tau_n of lattice vector n (non-dimensional).
+  // P_n = E|c_n|^2 and tau_n of lattice vector n (non-dimensional); |n|^2
+  // in 64 bits, so any ints are a vector outside the lattice.
   [[nodiscard]] double mode_variance(int nx, int ny, int nz) const noexcept {
-    const int q = nx * nx + ny * ny + nz * nz;
-    return q <= spectrum_.max_n2() ? spectrum_.variance(q) : 0.0;
+    const std::uint64_t q = squared_norm(nx, ny, nz);
+    return q <= static_cast<std::uint64_t>(spectrum_.max_n2())
+               ? spectrum_.variance(static_cast<int>(q))
+               : 0.0;
   }
   [[nodiscard]] double mode_time_scale(int nx, int ny, int nz) const noexcept {
-    return spectrum_.time_scale(std::min(nx * nx + ny * ny + nz * nz, spectrum_.max_n2()));
+    const auto top = static_cast<std::uint64_t>(spectrum_.max_n2());
+    return spectrum_.time_scale(static_cast<int>(std::min(squared_norm(nx, ny, nz), top)));
   }
 
   // Raw half-spectrum storage (layout of ModeLattice) for transforms.
@@ -215,6 +222,15 @@ class FourierWind {
   [[nodiscard]] std::span<const std::uint32_t> squared_index() const noexcept { return n2_; }
 
  private:
+  // nx^2 + ny^2 + nz^2 without overflow (at most 3 * 2^62).
+  static std::uint64_t squared_norm(int nx, int ny, int nz) noexcept {
+    const auto sq = [](int v) {
+      const auto a = static_cast<std::uint64_t>(v < 0 ? -static_cast<std::int64_t>(v) : v);
+      return a * a;
+    };
+    return sq(nx) + sq(ny) + sq(nz);
+  }
+
   static constexpr int tile = 8;         // points per tile of phases
   static constexpr int super_tile = 32;  // points per pass: phases + a mode slice stay in L2
   // A jet is four pseudo-points (wind, d/dx, d/dy, d/dz) of one point.
