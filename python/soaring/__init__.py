@@ -73,6 +73,19 @@ __version__ = "0.1.0"
 KINDS = ("random", "full", "partial")
 
 
+def _invalid(parameter, message):
+    """InvalidArgument with `message` (one line) naming `parameter`."""
+    error = InvalidArgument(message)
+    error.parameter = parameter
+    return error
+
+
+def _text(value):
+    """repr(value) on one line, at most 120 characters."""
+    text = " ".join(repr(value).split())
+    return text if len(text) <= 120 else text[:120] + "..."
+
+
 def glider_climb_rate(track, t0, t1, record_interval=0.5, column="z"):
     """The study's climb rate of one track: the least-squares slope of
     ``column`` (``"z"``, or ``"energy"`` for the energy gain) against time
@@ -99,18 +112,24 @@ def fly(wind, kinds=KINDS, gliders=2, duration=100.0, *, dynamics=None, planner=
     ...]}``, each track a structured array of ``FLIGHT_ROW_DTYPE`` (SI). The
     C++ work runs without the GIL.
     """
-    if isinstance(kinds, str):
-        raise ValueError(f"fly kinds: expected a list of kind names, got the string {kinds!r}")
+    if isinstance(kinds, (str, bytes)) or not hasattr(kinds, "__iter__"):
+        raise _invalid("kinds", f"fly kinds: expected a list of kind names, got {_text(kinds)}")
     kinds = tuple(kinds)
     registered = glider_kinds()
     for k in kinds:
-        if k not in registered:
-            raise ValueError(f"fly kinds: unknown kind {k!r} (allowed: {', '.join(registered)})")
+        if not isinstance(k, str) or k not in registered:
+            raise _invalid("kinds", f"fly kinds: unknown kind {_text(k)} (allowed: "
+                                    f"{', '.join(registered)})")
     if isinstance(gliders, bool) or not isinstance(gliders, int) or not 1 <= gliders <= 100000:
-        raise ValueError(f"fly gliders: expected an integer in [1, 100000], got {gliders!r}")
+        raise _invalid("gliders", f"fly gliders: expected an integer in [1, 100000], got "
+                                  f"{_text(gliders)}")
     if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
             or not 0 <= duration <= 1e6:
-        raise ValueError(f"fly duration: expected seconds in [0, 1e6], got {duration!r}")
+        raise _invalid("duration", f"fly duration: expected seconds in [0, 1e6], got "
+                                   f"{_text(duration)}")
+    if not isinstance(wind, (WindParams, FourierWind)):
+        raise _invalid("wind", f"fly wind: expected a WindParams or a FourierWind, got "
+                               f"{_text(wind)}")
     field = wind if isinstance(wind, FourierWind) else FourierWind(wind)
     dynamics = Glider() if dynamics is None else dynamics
     planner = MctsParams() if planner is None else planner

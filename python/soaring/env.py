@@ -88,6 +88,38 @@ __all__ = [
 # environment's baselines, every sample of an episode (~200 bytes a second
 # per glider: 0.2 GB per glider at the cap).
 MAX_EPISODE_SECONDS = 1e6
+# The study's bounds of its fields and gliders per field (StudyConfig).
+MAX_FIELDS = 1000000
+MAX_GLIDERS = 100000
+
+
+def _invalid(parameter, message):
+    """soaring.InvalidArgument with `message` (one line) naming `parameter`."""
+    error = _soaring.InvalidArgument(message)
+    error.parameter = parameter
+    return error
+
+
+def _value_text(value):
+    text = " ".join(repr(value).split())
+    return text if len(text) <= 120 else text[:120] + "..."
+
+
+def _integer(owner, parameter, value, lo, hi):
+    """`value` as an int: an integer (int, NumPy integer; not a bool) in [lo, hi]."""
+    if (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer))
+            or not lo <= value <= hi):
+        raise _invalid(parameter, f"soaring: invalid {owner} {parameter} = {_value_text(value)} "
+                                  f"(allowed: an integer in [{lo}, {hi}])")
+    return int(value)
+
+
+def _of_type(owner, parameter, value, cls):
+    """`value` if None or an instance of `cls`."""
+    if value is not None and not isinstance(value, cls):
+        raise _invalid(parameter, f"soaring: invalid {owner} {parameter} = {_value_text(value)} "
+                                  f"(allowed: None or a {cls.__name__})")
+    return value
 
 
 def _spec(env_id, entry_point, max_episode_steps, kwargs):
@@ -122,42 +154,62 @@ class _Core:
     def __init__(self, *, wind=None, dynamics=None, episode_seconds=100.0, fields=10, seed=1,
                  gliders_per_field=20, history=8, memory_samples=40, gp_points=(), planner=None,
                  flight=None, initial="paper", num_gliders=1):
+        owner = type(self).__name__
+        wind = _of_type(owner, "wind", wind, _soaring.WindParams)
         self.wind_params = _soaring.WindParams() if wind is None else wind.copy()
         self.wind_params.validate()
         self.dynamics = _soaring.Glider() if dynamics is None else dynamics
+        planner = _of_type(owner, "planner", planner, _soaring.MctsParams)
         self.planner = _soaring.MctsParams() if planner is None else planner
+        flight = _of_type(owner, "flight", flight, _soaring.FlightParams)
         self.flight_params = _soaring.FlightParams() if flight is None else flight
-        self.study_seed = int(seed)
-        if isinstance(fields, (int, np.integer)):
-            if fields < 1:
-                raise ValueError(f"fields: expected a positive count or a list of field indices, got {fields}")
-            self.fields = list(range(int(fields)))
+        self.study_seed = _integer(owner, "seed", seed, 0, 2**64 - 1)
+        if isinstance(fields, (int, np.integer)) and not isinstance(fields, (bool, np.bool_)):
+            if not 1 <= fields <= MAX_FIELDS:
+                raise _invalid("fields", f"fields: expected a count in [1, {MAX_FIELDS}] or a list "
+                                         f"of field indices, got {_value_text(fields)}")
+            self.fields = range(int(fields))
         else:
-            self.fields = [int(k) for k in fields]
-            if not self.fields or min(self.fields) < 0:
-                raise ValueError("fields: expected a non-empty list of field indices >= 0")
-        self.gliders_per_field = int(gliders_per_field)
-        if self.gliders_per_field < 1:
-            raise ValueError(f"gliders_per_field: expected >= 1, got {gliders_per_field}")
-        self.num_gliders = int(num_gliders)
-        if not 1 <= self.num_gliders <= self.gliders_per_field:
-            raise ValueError(
-                f"num_gliders: expected 1..gliders_per_field = {self.gliders_per_field}, got {num_gliders}")
-        gp = np.asarray(gp_points, dtype=np.float64).reshape(-1, 3) if len(gp_points) else np.zeros((0, 3))
+            if isinstance(fields, (str, bytes)) or not hasattr(fields, "__iter__"):
+                raise _invalid("fields", f"fields: expected a count in [1, {MAX_FIELDS}] or a list "
+                                         f"of field indices, got {_value_text(fields)}")
+            self.fields = [_integer(owner, "fields item", k, 0, 2**64 - 1) for k in fields]
+            if not self.fields:
+                raise _invalid("fields", "fields: expected a non-empty list of field indices >= 0")
+        self.gliders_per_field = _integer(owner, "gliders_per_field", gliders_per_field, 1,
+                                          MAX_GLIDERS)
+        self.num_gliders = _integer(owner, "num_gliders", num_gliders, 1, self.gliders_per_field)
+        try:
+            gp = np.asarray(gp_points, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            raise _invalid("gp_points", f"soaring: invalid {owner} gp_points = "
+                                        f"{_value_text(gp_points)} (allowed: offsets of shape "
+                                        "(P, 3) [m])") from None
+        if gp.size > 0 and gp.shape != (3,) and (gp.ndim != 2 or gp.shape[1] != 3):
+            raise _invalid("gp_points", f"soaring: invalid {owner} gp_points = "
+                                        f"{_value_text(gp_points)} (allowed: offsets of shape "
+                                        "(P, 3) [m])")
+        gp = gp.reshape(-1, 3)
         self.gp_points = gp
-        self.history = int(history)
-        self.memory_samples = int(memory_samples)
+        self.history = _integer(owner, "history", history, -2**31, 2**31 - 1)
+        self.memory_samples = _integer(owner, "memory_samples", memory_samples, -2**31, 2**31 - 1)
         self.core = _soaring.EnvCore(
             self.wind_params, self.dynamics, flight=self.flight_params, history=self.history,
             memory_samples=self.memory_samples, gp_points=gp, planner=self.planner,
             initial=initial)
         interval = self.core.decision_interval
-        steps = episode_seconds / interval
+        number = (isinstance(episode_seconds, (int, float, np.integer, np.floating))
+                  and not isinstance(episode_seconds, (bool, np.bool_)))
+        try:
+            steps = float(episode_seconds) / interval if number else math.nan
+        except OverflowError:  # an int beyond the floats
+            steps = math.inf
         if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9
                 and episode_seconds <= MAX_EPISODE_SECONDS):
-            raise ValueError(
+            raise _invalid(
+                "episode_seconds",
                 f"episode_seconds: expected a positive multiple of the decision interval {interval} s, "
-                f"at most {MAX_EPISODE_SECONDS:g} s, got {episode_seconds}")
+                f"at most {MAX_EPISODE_SECONDS:g} s, got {_value_text(episode_seconds)}")
         self.episode_seconds = float(episode_seconds)
         self.episode_steps = int(round(steps))
         self.observation_names = observation_names(self.history, len(gp))
@@ -200,25 +252,40 @@ class _Core:
         return self.observation_names.index(name)
 
     def _choose(self, seed, options):
+        owner = type(self).__name__
         if seed is not None:
+            seed = _integer(owner, "reset seed", seed, 0, 2**128 - 1)
             self._np_random = np.random.default_rng(seed)
             self.action_space.seed(int(np.random.default_rng(seed).integers(2**31)))
-        options = {} if options is None else dict(options)
+        if options is None:
+            options = {}
+        if not isinstance(options, dict) or any(key not in ("field", "glider", "gliders")
+                                                for key in options):
+            raise _invalid("options", f"soaring: invalid {owner} reset options = "
+                                      f"{_value_text(options)} (allowed: None or a dict of "
+                                      "'field', 'glider' or 'gliders')")
         rng = self.np_random
+        top = 2**64 - 1
         if "field" in options:
-            k = int(options["field"])
+            k = _integer(owner, "reset options field", options["field"], 0, top)
         else:
             k = int(self.fields[int(rng.integers(len(self.fields)))])
         if "gliders" in options:
-            ids = [int(g) for g in options["gliders"]]
+            gliders = options["gliders"]
+            if isinstance(gliders, (str, bytes, dict)) or not hasattr(gliders, "__iter__"):
+                raise _invalid("options", f"soaring: invalid {owner} reset options gliders = "
+                                          f"{_value_text(gliders)} (allowed: a list of glider "
+                                          "indices)")
+            ids = [_integer(owner, "reset options gliders item", g, 0, top) for g in gliders]
         elif "glider" in options:
-            ids = [int(options["glider"])]
+            ids = [_integer(owner, "reset options glider", options["glider"], 0, top)]
         elif self.num_gliders == 1:
             ids = [int(rng.integers(self.gliders_per_field))]
         else:
             ids = [int(g) for g in np.sort(rng.choice(self.gliders_per_field, self.num_gliders, replace=False))]
         if len(ids) != self.num_gliders or min(ids) < 0:
-            raise ValueError(f"reset options: expected {self.num_gliders} glider indices >= 0, got {ids}")
+            raise _invalid("options", f"reset options: expected {self.num_gliders} glider indices "
+                                      f">= 0, got {ids}")
         return k, ids
 
     def _reset_core(self, seed, options):
@@ -286,7 +353,8 @@ class SoaringEnv(_Core, _EnvBase):
 
     def __init__(self, **kwargs):
         if kwargs.get("num_gliders", 1) != 1:
-            raise ValueError("SoaringEnv flies one glider; use SoaringVectorEnv for several")
+            raise _invalid("num_gliders",
+                           "SoaringEnv flies one glider; use SoaringVectorEnv for several")
         _Core.__init__(self, **kwargs)
         self.spec = _spec("soaring/Soaring-v0", "soaring.env:SoaringEnv", self.episode_steps,
                           kwargs)
@@ -303,8 +371,9 @@ class SoaringEnv(_Core, _EnvBase):
     def step(self, action):
         # The actions step() takes are those action_space.contains() holds.
         if not self.action_space.contains(action):
-            raise ValueError(f"step action: expected an element of {self.action_space!r} (an "
-                             f"integer in 0..{self._moves - 1}), got {action!r}")
+            raise _invalid("action", f"step action: expected an element of {self.action_space!r} "
+                                     f"(an integer in 0..{self._moves - 1}), got "
+                                     f"{_value_text(action)}")
         reward, truncated = self._step_core([int(action)])
         info = self._scalar_info(self._info())
         info["glider"] = self.glider_ids[0]
@@ -342,7 +411,8 @@ class SoaringVectorEnv(_Core):
 
     def __init__(self, num_gliders=4, autoreset_mode="next_step", **kwargs):
         if autoreset_mode not in ("next_step", "disabled"):
-            raise ValueError(f"autoreset_mode: expected 'next_step' or 'disabled', got {autoreset_mode!r}")
+            raise _invalid("autoreset_mode", "autoreset_mode: expected 'next_step' or 'disabled', "
+                                             f"got {_value_text(autoreset_mode)}")
         _Core.__init__(self, num_gliders=num_gliders, **kwargs)
         self.autoreset_mode = autoreset_mode
         self._autoreset = False
@@ -368,8 +438,9 @@ class SoaringVectorEnv(_Core):
 
     def step(self, actions):
         if not self.action_space.contains(actions):
-            raise ValueError(f"step actions: expected an element of {self.action_space!r} ("
-                             f"{self.num_gliders} integers in 0..{self._moves - 1}), got {actions!r}")
+            raise _invalid("actions", f"step actions: expected an element of {self.action_space!r} "
+                                      f"({self.num_gliders} integers in 0..{self._moves - 1}), got "
+                                      f"{_value_text(actions)}")
         g = self.num_gliders
         if self._autoreset:
             # Next-step autoreset (gymnasium's default for vector
@@ -411,8 +482,8 @@ class BaselinePolicy(_Planned):
 
     def __init__(self, env, kind):
         if kind not in _soaring.glider_kinds():
-            raise ValueError(f"BaselinePolicy kind: unknown kind {kind!r} (allowed: "
-                             f"{', '.join(_soaring.glider_kinds())})")
+            raise _invalid("kind", f"BaselinePolicy kind: unknown kind {_value_text(kind)} "
+                                   f"(allowed: {', '.join(_soaring.glider_kinds())})")
         super().__init__(env)
         self.kind = kind
 
@@ -433,7 +504,8 @@ class MctsPolicy(_Planned):
 
     def __init__(self, env, information="partial"):
         if information not in ("partial", "full"):
-            raise ValueError(f"MctsPolicy information: expected 'partial' or 'full', got {information!r}")
+            raise _invalid("information", "MctsPolicy information: expected 'partial' or 'full', "
+                                          f"got {_value_text(information)}")
         super().__init__(env)
         self.kind = information
 

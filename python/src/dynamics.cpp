@@ -10,20 +10,44 @@ namespace soaring::python {
 namespace {
 
 // A string-constructible enum: MctsChoice("best_mean") or just "best_mean"
-// wherever the enum is expected.
+// wherever the enum is expected. Its one constructor takes a member's name or
+// value (MctsChoice(1)); anything else raises InvalidArgument listing both.
 template <class E>
 void bind_enum(py::module_& m, const char* name, std::vector<std::pair<const char*, E>> values) {
   py::enum_<E> e(m, name);
   for (const auto& [n, v] : values) e.value(n, v);
-  e.def(py::init([values, name](const std::string& s) {
-    std::string allowed;
-    for (const auto& [n, v] : values) {
-      if (s == n) return v;
-      allowed += (allowed.empty() ? "'" : ", '") + std::string(n) + "'";
-    }
-    throw soaring::invalid_argument(name, "soaring: invalid " + std::string(name) + " = " + s +
-                                              " (allowed: " + allowed + ")");
-  }));
+  // pybind11's constructor from any integer (MctsChoice(5) made a member
+  // that is none) is replaced.
+  py::delattr(e, "__init__");
+  e.def(py::init([values, name](const py::object& value) {
+          using Scalar = std::underlying_type_t<E>;
+          std::string names, numbers;
+          for (const auto& [n, v] : values) {
+            names += (names.empty() ? "'" : ", '") + std::string(n) + "'";
+            numbers += (numbers.empty() ? "" : ", ") + std::to_string(static_cast<Scalar>(v));
+          }
+          if (py::isinstance<py::str>(value)) {
+            const std::string s = text_arg(value, name);
+            for (const auto& [n, v] : values)
+              if (s == n) return v;
+            throw soaring::invalid_argument(name, "soaring: invalid " + std::string(name) + " = " +
+                                                      one_line(s) + " (allowed: " + names + ")");
+          }
+          if (!is_bool_like(value) && PyIndex_Check(value.ptr()) && !PyFloat_Check(value.ptr())) {
+            // An array of floats or of several values has __index__ but no
+            // integer: refused below with the others.
+            const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+            if (!i && !PyErr_ExceptionMatches(PyExc_TypeError)) throw py::error_already_set();
+            PyErr_Clear();
+            if (i)
+              for (const auto& [n, v] : values)
+                if (i.equal(py::int_(static_cast<Scalar>(v)))) return v;
+          }
+          throw soaring::invalid_argument(
+              name, "soaring: invalid " + std::string(name) + " = " + one_line_repr(value) +
+                        " (allowed: " + names + " or their values " + numbers + ")");
+        }),
+        py::arg("value"));
   py::implicitly_convertible<py::str, E>();
 }
 
@@ -93,57 +117,68 @@ void state_vectors(C& cls) {
 template <class D, class C>
 void bind_dynamics_members(C& cls) {
   using S = typename D::State;
-  cls.def(
-         "step",
-         [](const D& d, const S& s, double t, double h, const py::object& wind) {
-           return step_in(d, s, t, h, wind);
-         },
-         py::arg("state"), py::arg("t"), py::arg("h"), py::arg("wind"),
-         "One RK4 step of length h (t_c) from time t: wind is a FourierWind (its current "
-         "state at every stage), a constant wind (3,) or a callable wind(x, t) -> (3,) (v_c).")
-      .def(
-          "energy",
-          [](const D&, const S& s, const py::handle& w) {
-            return D::energy(s, as_vec3(w, "energy w"));
-          },
-          py::arg("state"), py::arg("w"), "eps = V^2 / 2 + z (v_c^2) in wind w (3,)")
-      .def(
-          "acceleration",
-          [](const D& d, const S& s, const py::handle& w) {
-            return to_array(d.acceleration(s.velocity, as_vec3(w, "acceleration w"), d.control(s)));
-          },
-          py::arg("state"), py::arg("w"), "du/dt (3,) with the state's controls in wind w (3,)")
-      .def(
-          "drag_power",
-          [](const D& d, const S& s, const py::handle& w) {
-            return d.drag_power(s.velocity, as_vec3(w, "drag_power w"), d.control(s));
-          },
-          py::arg("state"), py::arg("w"))
-      .def("moves", [](const D& d, const S& s) { return moves_list(d.moves(s)); },
-           py::arg("state"), "the allowed move codes from the state")
-      .def("all_moves", [](const D& d) { return moves_list(d.all_moves()); })
-      .def("allowed", &D::allowed, py::arg("state"), py::arg("move"))
-      .def("hold", &D::hold, py::arg("state"), py::arg("move"),
-           "the move with each control that would leave its range held")
-      .def(
-          "apply",
-          [](const D& d, S& s, int move) { d.apply(s, move); }, py::arg("state"), py::arg("move"),
-          "applies a move to the state's controls (in place)")
-      .def("validate", &D::validate, py::arg("state"))
-      .def(
-          "start",
-          [](const D& d, const py::handle& x, double heading, const std::string& kind, double r01) {
-            return d.start(as_vec3(x, "start x"), heading, initial_condition(kind), r01);
-          },
-          py::arg("x"), py::arg("heading"), py::arg("kind") = "paper", py::arg("r01") = 0.0)
-      .def("control_index", &D::control_index, py::arg("state"))
-      .def_property_readonly("control_count", &D::control_count)
-      .def("bank", &D::bank, py::arg("state"))
-      .def("lift_coefficient", &D::lift_coefficient, py::arg("state"))
-      .def_property_readonly("decision_interval", &D::decision_interval, "s")
+  def_checked(
+      cls, "step",
+      [](const D& d, const S& s, double t, double h, const py::object& wind) {
+        return step_in(d, s, t, h, wind);
+      },
+      py::arg("state"), py::arg("t"), py::arg("h"), py::arg("wind"),
+      "One RK4 step of length h (t_c) from time t: wind is a FourierWind (its current "
+      "state at every stage), a constant wind (3,) or a callable wind(x, t) -> (3,) (v_c).");
+  def_checked(
+      cls, "energy",
+      [](const D&, const S& s, const py::handle& w) {
+        return D::energy(s, as_vec3(w, "energy w"));
+      },
+      py::arg("state"), py::arg("w"), "eps = V^2 / 2 + z (v_c^2) in wind w (3,)");
+  def_checked(
+      cls, "acceleration",
+      [](const D& d, const S& s, const py::handle& w) {
+        return to_array(d.acceleration(s.velocity, as_vec3(w, "acceleration w"), d.control(s)));
+      },
+      py::arg("state"), py::arg("w"), "du/dt (3,) with the state's controls in wind w (3,)");
+  def_checked(
+      cls, "drag_power",
+      [](const D& d, const S& s, const py::handle& w) {
+        return d.drag_power(s.velocity, as_vec3(w, "drag_power w"), d.control(s));
+      },
+      py::arg("state"), py::arg("w"));
+  def_checked(
+      cls, "moves", [](const D& d, const S& s) { return moves_list(d.moves(s)); },
+      py::arg("state"), "the allowed move codes from the state");
+  cls.def("all_moves", [](const D& d) { return moves_list(d.all_moves()); });
+  def_checked(cls, "allowed", &D::allowed, py::arg("state"), py::arg("move"));
+  def_checked(cls, "hold", &D::hold, py::arg("state"), py::arg("move"),
+              "the move with each control that would leave its range held");
+  def_checked(
+      cls, "apply", [](const D& d, S& s, int move) { d.apply(s, move); }, py::arg("state"),
+      py::arg("move"), "applies a move to the state's controls (in place)");
+  def_checked(cls, "validate", &D::validate, py::arg("state"));
+  def_checked(
+      cls, "start",
+      [](const D& d, const py::handle& x, double heading, const std::string& kind, double r01) {
+        return d.start(as_vec3(x, "start x"), heading, initial_condition(kind), r01);
+      },
+      py::arg("x"), py::arg("heading"), py::arg("kind") = "paper", py::arg("r01") = 0.0);
+  def_checked(cls, "control_index", &D::control_index, py::arg("state"));
+  cls.def_property_readonly("control_count", &D::control_count);
+  def_checked(cls, "bank", &D::bank, py::arg("state"));
+  def_checked(cls, "lift_coefficient", &D::lift_coefficient, py::arg("state"));
+  cls.def_property_readonly("decision_interval", &D::decision_interval, "s")
       .def_property_readonly("dt", &D::dt, "s")
       .def_property_readonly("scales", &D::scales)
       .def_property_readonly("params", &D::params);
+}
+
+// An argument of the Sailplane's static move helpers (`function`):
+// InvalidArgument outside [lo, hi].
+int move_arg(int value, const char* function, const char* name, int lo, int hi) {
+  if (value < lo || value > hi)
+    throw soaring::invalid_argument(
+        name, "soaring: invalid Sailplane." + std::string(function) + " " + name + " = " +
+                  std::to_string(value) + " (allowed: an integer in [" + std::to_string(lo) +
+                  ", " + std::to_string(hi) + "])");
+  return value;
 }
 
 }  // namespace
@@ -196,15 +231,17 @@ void bind_dynamics(py::module_& m) {
   // ---- states ----
   py::class_<GliderState> gs(m, "GliderState",
                              "Glider state: position (l_c), ground velocity (v_c), bank [rad].");
-  gs.def(py::init([](const py::handle& position, const py::handle& velocity, double bank) {
-           GliderState s;
-           s.position = as_vec3(position, "GliderState position");
-           s.velocity = as_vec3(velocity, "GliderState velocity");
-           s.bank = bank;
-           return s;
-         }),
-         py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
-         py::arg("velocity") = py::make_tuple(1.0, 0.0, 0.0), py::arg("bank") = 0.0);
+  def_checked_init(
+      gs,
+      [](const py::handle& position, const py::handle& velocity, double bank) {
+        GliderState s;
+        s.position = as_vec3(position, "GliderState position");
+        s.velocity = as_vec3(velocity, "GliderState velocity");
+        s.bank = bank;
+        return s;
+      },
+      py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
+      py::arg("velocity") = py::make_tuple(1.0, 0.0, 0.0), py::arg("bank") = 0.0);
   state_vectors<GliderState>(gs);
   gs.def("__repr__", [](const GliderState& s) {
     return "GliderState(position=" + std::string(py::repr(to_array(s.position))) +
@@ -215,18 +252,20 @@ void bind_dynamics(py::module_& m) {
   py::class_<SailplaneState> ss(m, "SailplaneState",
                                 "Sailplane state: position (l_c), ground velocity (v_c), bank "
                                 "[rad], lift coefficient.");
-  ss.def(py::init([](const py::handle& position, const py::handle& velocity, double bank,
-                     double lift_coefficient) {
-           SailplaneState s;
-           s.position = as_vec3(position, "SailplaneState position");
-           s.velocity = as_vec3(velocity, "SailplaneState velocity");
-           s.bank = bank;
-           s.lift_coefficient = lift_coefficient;
-           return s;
-         }),
-         py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
-         py::arg("velocity") = py::make_tuple(1.0, 0.0, 0.0), py::arg("bank") = 0.0,
-         py::arg("lift_coefficient") = 0.8);
+  def_checked_init(
+      ss,
+      [](const py::handle& position, const py::handle& velocity, double bank,
+         double lift_coefficient) {
+        SailplaneState s;
+        s.position = as_vec3(position, "SailplaneState position");
+        s.velocity = as_vec3(velocity, "SailplaneState velocity");
+        s.bank = bank;
+        s.lift_coefficient = lift_coefficient;
+        return s;
+      },
+      py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
+      py::arg("velocity") = py::make_tuple(1.0, 0.0, 0.0), py::arg("bank") = 0.0,
+      py::arg("lift_coefficient") = 0.8);
   state_vectors<SailplaneState>(ss);
   ss.def_readwrite("lift_coefficient", &SailplaneState::lift_coefficient);
   ss.def("__repr__", [](const SailplaneState& s) {
@@ -240,7 +279,9 @@ void bind_dynamics(py::module_& m) {
   py::class_<Glider> glider(m, "Glider",
                             "The paper's glider (a Dynamics model): fixed c_L and c_D, bank "
                             "moves -1, 0, +1 steps. States and winds non-dimensional.");
-  glider.def(py::init<const GliderParams&>(), py::arg("params") = GliderParams{});
+  def_checked_init(
+      glider, [](const GliderParams& params) { return Glider(params); },
+      py::arg("params") = GliderParams{});
   bind_dynamics_members<Glider>(glider);
   glider.def(
       "accelerations",
@@ -262,47 +303,64 @@ void bind_dynamics(py::module_& m) {
       py::arg("u"), py::arg("w"), py::arg("bank"),
       "du/dt (n, 3) at ground velocities u (n, 3) in winds w (n, 3) with banks [rad] (n,) or "
       "one bank.");
-  glider.def("set_bank", &Glider::set_bank, py::arg("state"), py::arg("bank"));
+  def_checked(glider, "set_bank", &Glider::set_bank, py::arg("state"), py::arg("bank"));
 
   // ---- Sailplane ----
   py::class_<Sailplane> sailplane(m, "Sailplane",
                                   "The sailplane (a Dynamics model): parabolic polar, bank and "
                                   "c_L moves coded b + 3 l (b, l in -1, 0, +1).");
-  sailplane.def(py::init<const SailplaneParams&>(), py::arg("params") = SailplaneParams{});
+  def_checked_init(
+      sailplane, [](const SailplaneParams& params) { return Sailplane(params); },
+      py::arg("params") = SailplaneParams{});
   bind_dynamics_members<Sailplane>(sailplane);
   sailplane.def_property_readonly("wing_loading_factor", &Sailplane::wing_loading_factor)
-      .def("drag_coefficient", &Sailplane::drag_coefficient, py::arg("cl"))
       .def_property_readonly("start_lift_level", &Sailplane::start_lift_level)
-      .def_property_readonly("start_lift_coefficient", &Sailplane::start_lift_coefficient)
-      .def("lift_level", &Sailplane::lift_level, py::arg("state"))
-      .def(
-          "steady_glide_velocity",
-          [](const Sailplane& s, double cl, double heading) {
-            return to_array(s.steady_glide_velocity(cl, heading));
-          },
-          py::arg("cl"), py::arg("heading") = 0.0)
-      .def_static("bank_move", &Sailplane::bank_move, py::arg("move"))
-      .def_static("lift_move", &Sailplane::lift_move, py::arg("move"))
-      .def_static("move_code", &Sailplane::move_code, py::arg("bank"), py::arg("lift"));
+      .def_property_readonly("start_lift_coefficient", &Sailplane::start_lift_coefficient);
+  def_checked(sailplane, "drag_coefficient", &Sailplane::drag_coefficient, py::arg("cl"));
+  def_checked(sailplane, "lift_level", &Sailplane::lift_level, py::arg("state"));
+  def_checked(
+      sailplane, "steady_glide_velocity",
+      [](const Sailplane& s, double cl, double heading) {
+        return to_array(s.steady_glide_velocity(cl, heading));
+      },
+      py::arg("cl"), py::arg("heading") = 0.0);
+  // Move codes b + 3 l, b and l in -1, 0, +1.
+  def_checked_static(
+      sailplane, "bank_move",
+      [](int move) { return Sailplane::bank_move(move_arg(move, "bank_move", "move", -4, 4)); },
+      py::arg("move"));
+  def_checked_static(
+      sailplane, "lift_move",
+      [](int move) { return Sailplane::lift_move(move_arg(move, "lift_move", "move", -4, 4)); },
+      py::arg("move"));
+  def_checked_static(
+      sailplane, "move_code",
+      [](int bank, int lift) {
+        return Sailplane::move_code(move_arg(bank, "move_code", "bank", -1, 1),
+                                    move_arg(lift, "move_code", "lift", -1, 1));
+      },
+      py::arg("bank"), py::arg("lift"));
 
   // ---- initial states ----
-  m.def(
-      "initial_state",
-      [](const Glider& d, double box_length, std::uint64_t seed, std::uint64_t index,
-         const std::string& kind) {
-        return initial_state(d, box_length, seed, index, initial_condition(kind));
+  def_checked(
+      m, "initial_state",
+      [](const py::object& dynamics, double box_length, std::uint64_t seed, std::uint64_t index,
+         const std::string& kind) -> py::object {
+        const InitialCondition ic = initial_condition(kind);
+        if (py::isinstance<Glider>(dynamics))
+          return py::cast(
+              initial_state(dynamics.cast<const Glider&>(), box_length, seed, index, ic));
+        if (py::isinstance<Sailplane>(dynamics))
+          return py::cast(
+              initial_state(dynamics.cast<const Sailplane&>(), box_length, seed, index, ic));
+        throw soaring::invalid_argument(
+            "dynamics", "soaring: invalid initial_state dynamics = " + one_line_repr(dynamics) +
+                            " (allowed: a Glider or a Sailplane)");
       },
       py::arg("dynamics"), py::arg("box_length"), py::arg("seed"), py::arg("index"),
       py::arg("kind") = "paper",
-      "The start of glider `index` in a box of edge box_length (l_c), drawn from (seed, index).");
-  m.def(
-      "initial_state",
-      [](const Sailplane& d, double box_length, std::uint64_t seed, std::uint64_t index,
-         const std::string& kind) {
-        return initial_state(d, box_length, seed, index, initial_condition(kind));
-      },
-      py::arg("dynamics"), py::arg("box_length"), py::arg("seed"), py::arg("index"),
-      py::arg("kind") = "paper");
+      "The start of glider `index` in a box of edge box_length (l_c), drawn from (seed, index); "
+      "dynamics: a Glider or a Sailplane.");
 
   // ---- MctsParams ----
   py::class_<MctsParams> mp(m, "MctsParams", "The planner's parameters (docs/planning.md#parameters-mctsparams).");
@@ -333,12 +391,12 @@ void bind_dynamics(py::module_& m) {
                 detail::require_positive(p.field_step, "FlightParams.field_step");
                 detail::require_positive(p.record_interval, "FlightParams.record_interval");
               });
-  fp.def("validate_for", &FlightParams::validate, py::arg("dt"),
-         "The full check against the dynamics' dt [s].");
+  def_checked(fp, "validate_for", &FlightParams::validate, py::arg("dt"),
+              "The full check against the dynamics' dt [s].");
 
   // ---- climb rate ----
-  m.def(
-      "climb_rate",
+  def_checked(
+      m, "climb_rate",
       [](const py::handle& t, const py::handle& z, double t0, double t1) {
         const std::vector<double> tv = as_values(t, "climb_rate t");
         const std::vector<double> zv = as_values(z, "climb_rate z");

@@ -24,62 +24,69 @@ struct PyEnvCore {
 }  // namespace
 
 void bind_env(py::module_& m) {
-  py::class_<PyEnvCore>(m, "EnvCore",
-                        "The C++ core of soaring.env.SoaringEnv: gliders of one field flown "
-                        "one decision interval per step, with the study's planners as "
-                        "baselines. Use soaring.env.SoaringEnv.")
-      .def(py::init([](const WindParams& wind, const py::object& dynamics,
-                       const FlightParams& flight, int history, int memory_samples,
-                       const py::object& gp_points, const MctsParams& planner,
-                       const std::string& initial, std::size_t field_cache) {
-             study::EnvironmentConfig c;
-             c.wind = wind;
-             c.flight = flight;
-             c.history = history;
-             c.memory_samples = memory_samples;
-             if (!gp_points.is_none()) {
-               const Array a = as_array(gp_points, "gp_points");
-               if (a.size() > 0) c.gp_points = as_points(gp_points, "gp_points", nullptr);
-             }
-             c.planner = planner;
-             c.initial = initial_condition(initial);
-             c.field_cache = std::max<std::size_t>(1, field_cache);
-             PyEnvCore e;
-             e.dynamics = dynamics;
-             const DynamicsArg d = dynamics_arg(dynamics, "EnvCore dynamics");
-             e.impl = d.model->environment(d.value, c);
-             return e;
-           }),
-           py::arg("wind"), py::arg("dynamics"), py::kw_only(),
-           py::arg("flight") = FlightParams{}, py::arg("history") = 8,
-           py::arg("memory_samples") = 40,
-           py::arg("gp_points") = py::none(), py::arg("planner") = MctsParams{},
-           py::arg("initial") = "paper", py::arg("field_cache") = 16)
-      .def(
-          "reset",
-          [](PyEnvCore& e, std::uint64_t field_seed, const std::vector<std::uint64_t>& gliders) {
-            py::gil_scoped_release release;
-            e.impl->reset(field_seed, gliders);
-          },
-          py::arg("field_seed"), py::arg("gliders"))
-      .def(
-          "step",
-          [](PyEnvCore& e, const std::vector<int>& moves) {
-            py::gil_scoped_release release;
-            e.impl->step(moves);
-          },
-          py::arg("moves"))
-      .def(
-          "plan",
-          [](PyEnvCore& e, const std::string& kind) {
-            py::gil_scoped_release release;
-            return e.impl->plan(kind);
-          },
-          py::arg("kind"),
-          "The move codes the glider kind `kind` (any registered kind, glider_kinds()) would "
-          "take now: its pilots are made on the first call of an episode and fed the "
-          "episode's samples so far.")
-      .def("observation",
+  py::class_<PyEnvCore> core(m, "EnvCore",
+                             "The C++ core of soaring.env.SoaringEnv: gliders of one field flown "
+                             "one decision interval per step, with the study's planners as "
+                             "baselines. Use soaring.env.SoaringEnv.");
+  def_checked_init(
+      core,
+      [](const WindParams& wind, const py::object& dynamics, const FlightParams& flight,
+         int history, int memory_samples, const py::object& gp_points, const MctsParams& planner,
+         const std::string& initial, std::size_t field_cache) {
+        study::EnvironmentConfig c;
+        c.wind = wind;
+        c.flight = flight;
+        c.history = history;
+        c.memory_samples = memory_samples;
+        if (!gp_points.is_none()) {
+          const Array a = as_array(gp_points, "gp_points");
+          if (a.size() > 0) c.gp_points = as_points(gp_points, "gp_points", nullptr);
+        }
+        c.planner = planner;
+        c.initial = initial_condition(initial);
+        c.field_cache = std::max<std::size_t>(1, field_cache);
+        PyEnvCore e;
+        e.dynamics = dynamics;
+        const DynamicsArg d = dynamics_arg(dynamics, "EnvCore dynamics");
+        e.impl = d.model->environment(d.value, c);
+        return e;
+      },
+      py::arg("wind"), py::arg("dynamics"), py::kw_only(), py::arg("flight") = FlightParams{},
+      py::arg("history") = 8, py::arg("memory_samples") = 40, py::arg("gp_points") = py::none(),
+      py::arg("planner") = MctsParams{}, py::arg("initial") = "paper",
+      py::arg("field_cache") = 16);
+  def_checked(
+      core, "reset",
+      [](PyEnvCore& e, std::uint64_t field_seed, const std::vector<std::uint64_t>& gliders) {
+        py::gil_scoped_release release;
+        e.impl->reset(field_seed, gliders);
+      },
+      py::arg("field_seed"), py::arg("gliders"));
+  def_checked(
+      core, "step",
+      [](PyEnvCore& e, const std::vector<int>& moves) {
+        py::gil_scoped_release release;
+        e.impl->step(moves);
+      },
+      py::arg("moves"));
+  def_checked(
+      core, "plan",
+      [](PyEnvCore& e, const std::string& kind) {
+        py::gil_scoped_release release;
+        return e.impl->plan(kind);
+      },
+      py::arg("kind"),
+      "The move codes the glider kind `kind` (any registered kind, glider_kinds()) would "
+      "take now: its pilots are made on the first call of an episode and fed the "
+      "episode's samples so far.");
+  def_checked(
+      core, "track", [](const PyEnvCore& e, std::size_t g) { return rows_array(e.impl->track(g)); },
+      py::arg("g"));
+  def_checked(
+      core, "state",
+      [](const PyEnvCore& e, std::size_t g) { return state_object(e.impl->state(g)); },
+      py::arg("g"));
+  core.def("observation",
            [](const PyEnvCore& e) {
              py::array_t<double> out({static_cast<py::ssize_t>(e.impl->gliders()),
                                       static_cast<py::ssize_t>(e.impl->obs_size())});
@@ -113,13 +120,7 @@ void bind_env(py::module_& m) {
              std::vector<Vec3> v(e.impl->gliders());
              for (std::size_t g = 0; g < v.size(); ++g) v[g] = e.impl->position(g);
              return to_array(std::span<const Vec3>(v));
-           })
-      .def(
-          "track", [](const PyEnvCore& e, std::size_t g) { return rows_array(e.impl->track(g)); },
-          py::arg("g"))
-      .def(
-          "state", [](const PyEnvCore& e, std::size_t g) { return state_object(e.impl->state(g)); },
-          py::arg("g"));
+           });
 }
 
 }  // namespace soaring::python

@@ -24,6 +24,137 @@ std::string shape_text(const py::array& a) {
 
 void value_error(const std::string& what) { throw py::value_error(what); }
 
+std::string one_line(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string one_line_repr(const py::handle& obj, std::size_t limit) {
+  std::string text;
+  try {
+    text = py::repr(obj);
+  } catch (const py::error_already_set&) {
+    text = "<" + std::string(Py_TYPE(obj.ptr())->tp_name) + " object>";
+  }
+  std::string out;
+  out.reserve(std::min(text.size(), limit + 3));
+  bool space = false;
+  for (const char c : text) {
+    if (c == '\n' || c == '\r' || c == '\t' || c == ' ') {
+      space = true;
+      continue;
+    }
+    if (space && !out.empty()) out += ' ';
+    space = false;
+    out += c;
+    if (out.size() >= limit) {
+      // Not inside a UTF-8 sequence: its continuation bytes and lead byte go.
+      const auto byte = [&] { return static_cast<unsigned char>(out.back()); };
+      while (!out.empty() && (byte() & 0xc0) == 0x80) out.pop_back();
+      if (!out.empty() && byte() >= 0xc0) out.pop_back();
+      out += "...";
+      break;
+    }
+  }
+  return one_line(out);
+}
+
+bool is_bool_like(const py::handle& obj) {
+  if (PyBool_Check(obj.ptr())) return true;
+  const char* name = Py_TYPE(obj.ptr())->tp_name;
+  return std::strcmp(name, "numpy.bool_") == 0 || std::strcmp(name, "numpy.bool") == 0;
+}
+
+namespace checked {
+
+std::string enum_members(const py::handle& type) {
+  std::string out;
+  for (const auto& member : py::dict(type.attr("__members__")))
+    out += (out.empty() ? "'" : ", '") + std::string(py::str(member.first)) + "'";
+  return out;
+}
+
+std::string type_name(const py::handle& type) { return py::str(type.attr("__name__")); }
+
+namespace {
+
+// Raises InvalidArgument for the first given argument that its parameter
+// does not take; returns when the arguments do not fit the parameters (too
+// many, a keyword of none, one given twice) or every one converts.
+void diagnose(const parameters& p, const py::args& args, const py::kwargs& kwargs) {
+  const std::size_t n = p.names.size();
+  if (args.size() > p.positional) return;
+  std::vector<py::handle> given(n);
+  for (std::size_t i = 0; i < args.size(); ++i) given[i] = args[i];
+  for (const auto& item : kwargs) {
+    Py_ssize_t size = 0;
+    const char* text = PyUnicode_AsUTF8AndSize(item.first.ptr(), &size);
+    if (text == nullptr) {  // no str, or no UTF-8 form
+      PyErr_Clear();
+      return;
+    }
+    const std::string key(text, static_cast<std::size_t>(size));
+    const auto at = std::find(p.names.begin(), p.names.end(), key);
+    if (at == p.names.end()) return;
+    const auto i = static_cast<std::size_t>(at - p.names.begin());
+    if (given[i]) return;
+    given[i] = item.second;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!given[i] || p.converts[i](given[i])) continue;
+    throw soaring::invalid_argument(p.names[i], "soaring: invalid " + p.qualified + " " +
+                                                    p.names[i] + " = " + one_line_repr(given[i]) +
+                                                    " (allowed: " + p.allowed[i]() + ")");
+  }
+}
+
+}  // namespace
+
+py::object call(const py::object& typed, const parameters& p, const py::args& args,
+                const py::kwargs& kwargs) {
+  PyObject* result = PyObject_Call(typed.ptr(), args.ptr(), kwargs.ptr());
+  if (result != nullptr) return py::reinterpret_steal<py::object>(result);
+  py::error_already_set error;
+  if (error.matches(PyExc_TypeError)) diagnose(p, args, kwargs);
+  throw error;
+}
+
+}  // namespace checked
+
+std::string text_arg(const py::handle& obj, const std::string& name) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(obj.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    throw soaring::invalid_argument(name, "soaring: invalid " + name + " = " + one_line_repr(obj) +
+                                              " (allowed: text encodable as UTF-8)");
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
+
+double number_arg(const py::handle& obj, const std::string& name) {
+  py::detail::make_caster<strict<double>> caster;
+  if (!caster.load(obj, true))
+    throw soaring::invalid_argument(name, "soaring: invalid " + name + " = " + one_line_repr(obj) +
+                                              " (allowed: a number or an array of numbers)");
+  return py::detail::cast_op<strict<double>&>(caster).value;
+}
+
 Array as_array(const py::handle& obj, const std::string& name) {
   if (obj.is_none()) value_error(name + ": expected an array of numbers, got None");
   // Complex and object arrays are refused rather than silently cast.
@@ -110,7 +241,7 @@ InitialCondition initial_condition(const std::string& kind) {
 DynamicsArg dynamics_arg(const py::object& dynamics, const std::string& name) {
   DynamicsArg out;
   if (py::isinstance<py::str>(dynamics)) {
-    out.model = &study::find_dynamics(dynamics.cast<std::string>());
+    out.model = &study::find_dynamics(text_arg(dynamics, name));
     out.value = out.model->make(study::StudyConfig::paper());
     return out;
   }

@@ -21,7 +21,7 @@ py::object broadcast_eval(const py::handle& r, const py::handle& t, const std::s
   const bool scalars = (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r)) &&
                        (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t));
   if (scalars) {
-    const double rv = r.cast<double>(), tv = t.cast<double>();
+    const double rv = number_arg(r, name + " r"), tv = number_arg(t, name + " t");
     double out;
     {
       py::gil_scoped_release release;
@@ -167,7 +167,7 @@ Query query(const py::handle& t, const py::handle& x, const std::string& name) {
   Query q;
   q.x = as_points(x, name + " x", &q.single);
   if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t)) {
-    q.t.assign(q.x.size(), t.cast<double>());
+    q.t.assign(q.x.size(), number_arg(t, name + " t"));
     return q;
   }
   const Array ta = as_array(t, name + " t");
@@ -196,7 +196,8 @@ void bind_kernels(py::module_& m) {
   py::class_<KolmogorovKernel> kol(m, "KolmogorovKernel",
                                    "The paper's continuum kernel (docs/kernels.md#kolmogorovkernel-soaringkernelkolmogorovhpp); "
                                    "r in l_c, t in t_c.");
-  kol.def(py::init<const WindParams&>(), py::arg("params"));
+  def_checked_init(
+      kol, [](const WindParams& params) { return KolmogorovKernel(params); }, py::arg("params"));
   kernel_common<KolmogorovKernel>(kol, "KolmogorovKernel", 16);
   kol.def(
          "quadrature",
@@ -225,13 +226,14 @@ void bind_kernels(py::module_& m) {
       .def_property_readonly("tau_c", &KolmogorovKernel::tau_c)
       .def_property_readonly("normalisation", &KolmogorovKernel::normalisation)
       .def_property_readonly("box_length", &KolmogorovKernel::box_length)
-      .def_property_readonly("params", &KolmogorovKernel::params)
-      .def("time_scale", &KolmogorovKernel::time_scale, py::arg("k"));
+      .def_property_readonly("params", &KolmogorovKernel::params);
+  def_checked(kol, "time_scale", &KolmogorovKernel::time_scale, py::arg("k"));
 
   // ---- LatticeKernel ----
   py::class_<LatticeKernel> lat(m, "LatticeKernel",
                                 "The simulated field's own covariance (docs/kernels.md#latticekernel-soaringkernellattice_kernelhpp).");
-  lat.def(py::init<const WindParams&>(), py::arg("params"));
+  def_checked_init(
+      lat, [](const WindParams& params) { return LatticeKernel(params); }, py::arg("params"));
   kernel_common<LatticeKernel>(lat, "LatticeKernel", 16);
   lat.def(
          "time_decay",
@@ -264,30 +266,32 @@ void bind_kernels(py::module_& m) {
                                   "Tabulated<AnyKernel> of a KolmogorovKernel, LatticeKernel or SquaredExponentialKernel, or of a registered kernel (kernel_table; docs/kernels.md#tabulatedk-real-soaringkerneltabulatedhpp): "
                                   "bicubic table over r <= r_max (l_c), |t| <= t_max (t_c), its "
                                   "error measured on construction.");
-  tab.def(py::init([](const py::object& kernel, double r_max, double t_max, int r_cells,
-                      int t_cells, int random_checks, std::uint64_t seed) {
-            TableOptions o;
-            o.r_cells = r_cells;
-            o.t_cells = t_cells;
-            o.random_checks = random_checks;
-            o.seed = seed;
-            std::optional<AnyKernel> k;
-            if (py::isinstance<KolmogorovKernel>(kernel))
-              k.emplace(kernel.cast<KolmogorovKernel>());
-            else if (py::isinstance<LatticeKernel>(kernel))
-              k.emplace(kernel.cast<LatticeKernel>());
-            else if (py::isinstance<SquaredExponentialKernel>(kernel))
-              k.emplace(kernel.cast<SquaredExponentialKernel>());
-            else
-              value_error("TabulatedKernel kernel: expected a KolmogorovKernel, LatticeKernel or "
-                          "SquaredExponentialKernel (a registered kernel by name: "
-                          "soaring.kernel_table)");
-            py::gil_scoped_release release;
-            return TabulatedKernel{study::KernelTable(*k, r_max, t_max, o)};
-          }),
-          py::arg("kernel"), py::arg("r_max"), py::arg("t_max"), py::kw_only(),
-          py::arg("r_cells") = 128, py::arg("t_cells") = 16, py::arg("random_checks") = 2048,
-          py::arg("seed") = 1);
+  def_checked_init(
+      tab,
+      [](const py::object& kernel, double r_max, double t_max, int r_cells, int t_cells,
+         int random_checks, std::uint64_t seed) {
+        TableOptions o;
+        o.r_cells = r_cells;
+        o.t_cells = t_cells;
+        o.random_checks = random_checks;
+        o.seed = seed;
+        std::optional<AnyKernel> k;
+        if (py::isinstance<KolmogorovKernel>(kernel))
+          k.emplace(kernel.cast<KolmogorovKernel>());
+        else if (py::isinstance<LatticeKernel>(kernel))
+          k.emplace(kernel.cast<LatticeKernel>());
+        else if (py::isinstance<SquaredExponentialKernel>(kernel))
+          k.emplace(kernel.cast<SquaredExponentialKernel>());
+        else
+          value_error("TabulatedKernel kernel: expected a KolmogorovKernel, LatticeKernel or "
+                      "SquaredExponentialKernel (a registered kernel by name: "
+                      "soaring.kernel_table)");
+        py::gil_scoped_release release;
+        return TabulatedKernel{study::KernelTable(*k, r_max, t_max, o)};
+      },
+      py::arg("kernel"), py::arg("r_max"), py::arg("t_max"), py::kw_only(),
+      py::arg("r_cells") = 128, py::arg("t_cells") = 16, py::arg("random_checks") = 2048,
+      py::arg("seed") = 1);
   tab.def(
          "__call__",
          [](const TabulatedKernel& k, const py::handle& r, const py::handle& t) {
@@ -334,8 +338,8 @@ void bind_kernels(py::module_& m) {
         name, wind, planning_horizon(planner, decision_interval), memory_samples,
         sample_interval)};
   };
-  m.def(
-      "partial_kernel_table",
+  def_checked(
+      m, "partial_kernel_table",
       [table_of](const WindParams& wind, int memory_samples, const MctsParams& planner,
                  double decision_interval, double sample_interval) {
         return table_of("kolmogorov", wind, memory_samples, planner, decision_interval,
@@ -345,11 +349,11 @@ void bind_kernels(py::module_& m) {
       py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,
       "The partial-information glider's kernel table (soaring::partial_kernel_table): the "
       "Kolmogorov kernel over the distances and lags its planner meets.");
-  m.def("kernel_table", table_of, py::arg("kernel"), py::arg("wind"), py::arg("memory_samples"),
-        py::arg("planner") = MctsParams{}, py::arg("decision_interval") = 0.5,
-        py::arg("sample_interval") = 0.5,
-        "The registered kernel `kernel` (soaring.kernel_names()) of the field `wind`, tabulated "
-        "as partial_kernel_table tabulates the Kolmogorov kernel.");
+  def_checked(m, "kernel_table", table_of, py::arg("kernel"), py::arg("wind"),
+              py::arg("memory_samples"), py::arg("planner") = MctsParams{},
+              py::arg("decision_interval") = 0.5, py::arg("sample_interval") = 0.5,
+              "The registered kernel `kernel` (soaring.kernel_names()) of the field `wind`, "
+              "tabulated as partial_kernel_table tabulates the Kolmogorov kernel.");
 
   // ---- GpParams ----
   py::class_<GpParams> gpp(m, "GpParams", "Gaussian-process parameters (no units; docs/gaussian_process.md).");
@@ -362,23 +366,25 @@ void bind_kernels(py::module_& m) {
               [](const GpParams& p) { p.validate(); });
 
   // ---- GaussianProcess ----
-  py::class_<PyGp>(m, "GaussianProcess",
-                   "GaussianProcess<Kernel> over a sliding window of samples (docs/gaussian_process.md); "
-                   "times t_c, positions l_c, winds v_c.")
-      .def(py::init([](const py::object& kernel, const GpParams& params) {
-             return PyGp{make_gp(kernel, params), kernel};
-           }),
-           py::arg("kernel"), py::arg("params") = GpParams{})
-      .def(
-          "observe",
-          [](PyGp& g, double t, const py::handle& x, const py::handle& w) {
-            const Vec3 xv = as_vec3(x, "GaussianProcess.observe x");
-            const Vec3 wv = as_vec3(w, "GaussianProcess.observe w");
-            py::gil_scoped_release release;
-            g.impl->observe(t, xv, wv);
-          },
-          py::arg("t"), py::arg("x"), py::arg("w"), "One sample: wind w (3,) at (t, x (3,)).")
-      .def(
+  py::class_<PyGp> gpc(m, "GaussianProcess",
+                       "GaussianProcess<Kernel> over a sliding window of samples (docs/gaussian_process.md); "
+                       "times t_c, positions l_c, winds v_c.");
+  def_checked_init(
+      gpc,
+      [](const py::object& kernel, const GpParams& params) {
+        return PyGp{make_gp(kernel, params), kernel};
+      },
+      py::arg("kernel"), py::arg("params") = GpParams{});
+  def_checked(
+      gpc, "observe",
+      [](PyGp& g, double t, const py::handle& x, const py::handle& w) {
+        const Vec3 xv = as_vec3(x, "GaussianProcess.observe x");
+        const Vec3 wv = as_vec3(w, "GaussianProcess.observe w");
+        py::gil_scoped_release release;
+        g.impl->observe(t, xv, wv);
+      },
+      py::arg("t"), py::arg("x"), py::arg("w"), "One sample: wind w (3,) at (t, x (3,)).");
+  gpc.def(
           "observe_many",
           [](PyGp& g, const py::handle& t, const py::handle& x, const py::handle& w) {
             const std::vector<double> tv = as_values(t, "GaussianProcess.observe_many t");

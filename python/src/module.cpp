@@ -3,8 +3,7 @@
 // module's exception type and thread settings; its parts are the bind_*
 // functions of bindings.hpp.
 
-#include <soaring/core/errors.hpp>
-
+#include "helpers.hpp"
 #include "bindings.hpp"
 
 #include <soaring/study/config.hpp>
@@ -42,7 +41,9 @@ PYBIND11_MODULE(_soaring, m) {
   }
 
   // soaring::invalid_argument -> soaring.InvalidArgument, a ValueError whose
-  // message is the library's and whose `parameter` names the parameter.
+  // message is the library's and whose `parameter` names the parameter. The
+  // message is one line: a control character of a value given as text is
+  // escaped (\n), and bytes that are no UTF-8 are backslash escapes.
   // Never destroyed: the interpreter may outlive the module's statics.
   static PyObject* invalid = nullptr;
   invalid = (new py::exception<soaring::invalid_argument>(m, "InvalidArgument",
@@ -52,7 +53,11 @@ PYBIND11_MODULE(_soaring, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const soaring::invalid_argument& e) {
-      py::object error = py::handle(invalid)(e.what());
+      const std::string line = one_line(e.what());
+      const py::object text = py::reinterpret_steal<py::object>(PyUnicode_DecodeUTF8(
+          line.data(), static_cast<Py_ssize_t>(line.size()), "backslashreplace"));
+      if (!text) throw py::error_already_set();
+      py::object error = py::handle(invalid)(text);
       error.attr("parameter") = e.parameter();
       PyErr_SetObject(invalid, error.ptr());
     }
@@ -63,8 +68,8 @@ PYBIND11_MODULE(_soaring, m) {
 #else
   m.attr("openmp") = false;
 #endif
-  m.def(
-      "set_num_threads",
+  def_checked(
+      m, "set_num_threads",
       [](int n) {
         // As the study's key threads: libgomp fails at tens of thousands.
         if (n < 1 || n > soaring::study::StudyConfig::max_threads)

@@ -12,15 +12,21 @@
 namespace soaring::python {
 
 void bind_study(py::module_& m) {
-  m.def(
-      "field_seed",
+  def_checked(
+      m, "field_seed",
       [](std::uint64_t seed, std::uint64_t field) { return soaring::study::field_seed(seed, field); },
       py::arg("seed"), py::arg("field"),
       "The wind seed of field `field` of a study seeded `seed` (the study program's).");
 
-  m.def(
-      "study_cli",
+  def_checked(
+      m, "study_cli",
       [](const std::vector<std::string>& args) {
+        // A NUL byte would end the argument early (argv is C strings).
+        for (const std::string& a : args)
+          if (a.find('\0') != std::string::npos)
+            throw soaring::invalid_argument(
+                "args", "soaring: invalid study_cli args item = " + one_line(a) +
+                            " (allowed: text without NUL characters)");
         std::vector<std::string> argv_text;
         argv_text.reserve(args.size() + 1);
         argv_text.emplace_back("study");

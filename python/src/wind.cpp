@@ -12,7 +12,7 @@ namespace {
 template <class F>
 py::object map_values(const py::handle& obj, const char* name, F f) {
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj))
-    return py::float_(f(obj.cast<double>()));
+    return py::float_(f(number_arg(obj, std::string("Scales.") + name + " x")));
   const Array a = as_array(obj, name);
   Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
   const double* in = a.data();
@@ -37,12 +37,17 @@ void bind_wind(py::module_& m) {
       .def_static("paper", &Scales::paper, "v_c = 10 m/s, t_c = 1 s (g = 10 m/s^2), the default")
       .def_static("standard", &Scales::standard, "g = 9.81 m/s^2, v_c = 10 m/s")
       .def_static("reference", &Scales::reference, "l_c = 10 m, g = 9.80665 m/s^2 (the authors' code)")
-      .def_static("from_gravity", &Scales::from_gravity, py::arg("g"), py::arg("v_c") = 10.0)
-      .def_static("from_length_and_gravity", &Scales::from_length_and_gravity, py::arg("l_c"),
-                  py::arg("g"))
-      .def("__eq__", [](const Scales& a, const Scales& b) {
-        return a.velocity == b.velocity && a.time == b.time;
-      });
+      // An operator: NotImplemented for another type (Scales() == 1 is False).
+      .def(
+          "__eq__",
+          [](const Scales& a, const Scales& b) {
+            return a.velocity == b.velocity && a.time == b.time;
+          },
+          py::is_operator());
+  def_checked_static(scales, "from_gravity", &Scales::from_gravity, py::arg("g"),
+                     py::arg("v_c") = 10.0);
+  def_checked_static(scales, "from_length_and_gravity", &Scales::from_length_and_gravity,
+                     py::arg("l_c"), py::arg("g"));
   const auto conv = [&](const char* name, double (Scales::*f)(double) const noexcept,
                         const char* doc) {
     scales.def(
@@ -77,12 +82,13 @@ void bind_wind(py::module_& m) {
   wp.attr("frozen") = WindParams::frozen;
 
   // ---- FourierWind ----
-  py::class_<FourierWind>(m, "FourierWind",
-                          "The kinematic turbulence (docs/wind.md): N^3 Fourier modes per "
-                          "component, each an Ornstein-Uhlenbeck process. Positions, times and "
-                          "winds are non-dimensional (l_c, t_c, v_c; see .scales).")
-      .def(py::init<const WindParams&>(), py::arg("params"))
-      .def(
+  py::class_<FourierWind> fw(m, "FourierWind",
+                             "The kinematic turbulence (docs/wind.md): N^3 Fourier modes per "
+                             "component, each an Ornstein-Uhlenbeck process. Positions, times and "
+                             "winds are non-dimensional (l_c, t_c, v_c; see .scales).");
+  def_checked_init(
+      fw, [](const WindParams& params) { return FourierWind(params); }, py::arg("params"));
+  fw.def(
           "velocity",
           [](const FourierWind& w, const py::handle& x) {
             const Vec3 p = as_vec3(x, "FourierWind.velocity x");
@@ -139,46 +145,46 @@ void bind_wind(py::module_& m) {
           py::arg("points"),
           "(wind (n, 3), jacobian (n, 3, 3)) with jacobian[i, c, a] = d w_c / d x_a at "
           "points[i] (v_c / l_c); FourierWind::jets.")
-      .def(
-          "advance",
-          [](FourierWind& w, double dt) {
-            py::gil_scoped_release release;
-            w.advance(dt);
-          },
-          py::arg("dt"), "Exact OU update of every mode over dt > 0 (t_c).")
       .def_property_readonly("time", &FourierWind::time, "current time (t_c)")
       .def_property_readonly("steps", &FourierWind::steps, "advance() calls so far")
       .def_property_readonly("params", &FourierWind::params)
       .def_property_readonly("scales", &FourierWind::scales)
       .def_property_readonly("box_length", &FourierWind::box_length, "box edge B / l_c")
-      .def_property_readonly("n", &FourierWind::n)
-      .def(
-          "lattice",
-          [](const FourierWind& w, int oversample, const std::string& method) {
-            LatticeMethod how = LatticeMethod::pruned;
-            if (method == "full_plan")
-              how = LatticeMethod::full_plan;
-            else if (method != "pruned")
-              throw soaring::invalid_argument("method", "soaring: invalid method = " + method +
-                                                            " (allowed: 'pruned' or 'full_plan')");
-            LatticeTransform transform(w.n(), oversample, how);
-            const auto m = static_cast<py::ssize_t>(transform.grid_size());
-            py::array_t<double> out({py::ssize_t{3}, m, m, m});
-            double* d = out.mutable_data();
-            {
-              py::gil_scoped_release release;
-              GridField g = transform.transform(w);
-              for (int c = 0; c < 3; ++c) {
-                const auto comp = g.component(c);
-                std::copy(comp.begin(), comp.end(), d + c * comp.size());
-              }
-            }
-            return out;
-          },
-          py::arg("oversample") = 1, py::arg("method") = "pruned",
-          "The field on the (oversample N)^3 FFT lattice as an array [3, M, M, M] (v_c); "
-          "point [c, i, j, k] is component c at (i, j, k) * box_length / M.")
-      .def(
+      .def_property_readonly("n", &FourierWind::n);
+  def_checked(
+      fw, "advance",
+      [](FourierWind& w, double dt) {
+        py::gil_scoped_release release;
+        w.advance(dt);
+      },
+      py::arg("dt"), "Exact OU update of every mode over dt > 0 (t_c).");
+  def_checked(
+      fw, "lattice",
+      [](const FourierWind& w, int oversample, const std::string& method) {
+        LatticeMethod how = LatticeMethod::pruned;
+        if (method == "full_plan")
+          how = LatticeMethod::full_plan;
+        else if (method != "pruned")
+          throw soaring::invalid_argument("method", "soaring: invalid method = " + method +
+                                                        " (allowed: 'pruned' or 'full_plan')");
+        LatticeTransform transform(w.n(), oversample, how);
+        const auto m = static_cast<py::ssize_t>(transform.grid_size());
+        py::array_t<double> out({py::ssize_t{3}, m, m, m});
+        double* d = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          GridField g = transform.transform(w);
+          for (int c = 0; c < 3; ++c) {
+            const auto comp = g.component(c);
+            std::copy(comp.begin(), comp.end(), d + c * comp.size());
+          }
+        }
+        return out;
+      },
+      py::arg("oversample") = 1, py::arg("method") = "pruned",
+      "The field on the (oversample N)^3 FFT lattice as an array [3, M, M, M] (v_c); "
+      "point [c, i, j, k] is component c at (i, j, k) * box_length / M.");
+  fw.def(
           "shell_spectrum",
           [](const FourierWind& w) {
             const ShellSpectrum s = shell_spectrum(w);
@@ -192,12 +198,6 @@ void bind_wind(py::module_& m) {
             return out;
           },
           "Shell energy spectrum (SI): dict of k [rad/m], energy E(k) [m^3/s^2], modes.")
-      .def("coefficient", &FourierWind::coefficient, py::arg("component"), py::arg("nx"),
-           py::arg("ny"), py::arg("nz"), "Mode coefficient c_{i,n} (v_c).")
-      .def("mode_variance", &FourierWind::mode_variance, py::arg("nx"), py::arg("ny"),
-           py::arg("nz"))
-      .def("mode_time_scale", &FourierWind::mode_time_scale, py::arg("nx"), py::arg("ny"),
-           py::arg("nz"))
       .def("copy", [](const FourierWind& w) { return FourierWind(w); })
       .def("__copy__", [](const FourierWind& w) { return FourierWind(w); })
       .def(
@@ -207,6 +207,12 @@ void bind_wind(py::module_& m) {
         return "FourierWind(n=" + std::to_string(w.n()) +
                ", time=" + std::string(py::repr(py::float_(w.time()))) + ")";
       });
+  def_checked(fw, "coefficient", &FourierWind::coefficient, py::arg("component"), py::arg("nx"),
+              py::arg("ny"), py::arg("nz"), "Mode coefficient c_{i,n} (v_c).");
+  def_checked(fw, "mode_variance", &FourierWind::mode_variance, py::arg("nx"), py::arg("ny"),
+              py::arg("nz"));
+  def_checked(fw, "mode_time_scale", &FourierWind::mode_time_scale, py::arg("nx"),
+              py::arg("ny"), py::arg("nz"));
 }
 
 }  // namespace soaring::python

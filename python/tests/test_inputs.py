@@ -1,11 +1,16 @@
 """Bad input at every Python entry point, table-driven: each case must raise
 before any work, with one message naming its parameter (soaring.InvalidArgument
 or ValueError), and the environments' step() must take exactly the actions
-their action_space contains. Also Ctrl-C in a long flight, the vector
-environment's autoreset, the environments' spec, and the message of an
-interpreter without NumPy, and values far outside a range that crashed or
-hung the library."""
+their action_space contains. The functions, methods and constructors refuse an
+argument of another type, or out of its C++ type's range, as
+soaring.InvalidArgument naming the function, the parameter, the value and the
+allowed range (BAD_ARGUMENTS); values far outside a range that crashed or
+hung the library are refused or answered. Also Ctrl-C in a long flight, the
+vector environment's autoreset, the environments' spec, the message of an
+interpreter without NumPy, and a short run of the conversions' fuzz driver
+(fuzz_conversions.py)."""
 
+import decimal
 import os
 import signal
 import subprocess
@@ -29,6 +34,30 @@ def small_env(**kw):
                 history=2)
     args.update(kw)
     return SoaringEnv(**args)
+
+
+def field():
+    return soaring.FourierWind(WIND)
+
+
+def flight():
+    f = soaring.Flight(field(), soaring.Glider())
+    f.add("random")
+    return f
+
+
+def env_core():
+    return soaring.EnvCore(WIND, soaring.Glider(), history=2, memory_samples=4, planner=PLANNER)
+
+
+def started_core():
+    core = env_core()
+    core.reset(1, [0])
+    return core
+
+
+ZEROS3 = np.zeros(3)
+SE = soaring.SquaredExponentialKernel()
 
 
 # (name, call, text the message must contain: the parameter)
@@ -65,6 +94,123 @@ BAD = [
     ("study_wind_grid_tiny", lambda: soaring.study.run(out="unused_out", wind_grid=1e-3),
      "wind-grid"),
 ]
+
+
+# Arguments of another type or beyond their C++ type's range: (name, call, text
+# the message must contain: the function and the parameter, the exception's
+# .parameter). Each raised pybind11's TypeError of several lines, or was taken
+# (segment_map=2 as True, MctsChoice(5) as a member that is none, a seed of
+# -1 in reset()), or gave a message of two lines.
+BAD_ARGUMENTS = [
+    ("flight_add_seed_negative", lambda: flight().add("random", seed=-1), "Flight.add seed", "seed"),
+    ("flight_add_segment_map_number", lambda: flight().add("random", segment_map=2),
+     "Flight.add segment_map = 2 (allowed: True or False)", "segment_map"),
+    ("flight_add_kind_newline", lambda: flight().add("ran\ndom"), "kinds = ran\\ndom", "kinds"),
+    ("flight_run_text", lambda: flight().run("x"), "Flight.run duration = 'x' (allowed: a number)",
+     "duration"),
+    ("flight_track_negative", lambda: flight().track(-1), "Flight.track i", "i"),
+    ("flight_params_none", lambda: soaring.Flight(field(), soaring.Glider(), None),
+     "Flight params = None (allowed: a FlightParams)", "params"),
+    ("wind_params_none", lambda: soaring.FourierWind(None), "FourierWind params", "params"),
+    ("wind_advance_text", lambda: field().advance("1"), "FourierWind.advance dt", "dt"),
+    ("wind_coefficient_huge", lambda: field().coefficient(component=10**30, nx=0, ny=0, nz=0),
+     "FourierWind.coefficient component = 1000000000000000000000000000000 (allowed: an integer "
+     "in [-2147483648, 2147483647])", "component"),
+    ("wind_lattice_float", lambda: field().lattice(oversample=1.5), "FourierWind.lattice oversample",
+     "oversample"),
+    ("wind_mode_variance_bool", lambda: field().mode_variance(True, 0, 0),
+     "FourierWind.mode_variance nx", "nx"),
+    ("scales_from_gravity_text", lambda: soaring.Scales.from_gravity("9.81"), "Scales.from_gravity g",
+     "g"),
+    ("scales_length_huge", lambda: soaring.Scales().length_to_nd(10**400), "Scales.length_to_nd x",
+     "Scales.length_to_nd x"),
+    ("kolmogorov_params_none", lambda: soaring.KolmogorovKernel(None), "KolmogorovKernel params",
+     "params"),
+    ("kernel_call_huge", lambda: soaring.KolmogorovKernel(WIND)(10**400, 0.0), "KolmogorovKernel r",
+     "KolmogorovKernel r"),
+    ("kernel_time_scale_text", lambda: soaring.KolmogorovKernel(WIND).time_scale("1"),
+     "KolmogorovKernel.time_scale k", "k"),
+    ("lattice_kernel_params_text", lambda: soaring.LatticeKernel("n=8"), "LatticeKernel params",
+     "params"),
+    ("tabulated_cells_float", lambda: soaring.TabulatedKernel(SE, 1.0, 1.0, r_cells=64.0),
+     "TabulatedKernel r_cells", "r_cells"),
+    ("tabulated_kernel_call_huge", lambda: soaring.TabulatedKernel(SE, 1.0, 1.0)(0.0, -10**400),
+     "TabulatedKernel t", "TabulatedKernel t"),
+    ("kernel_table_memory_float", lambda: soaring.kernel_table("kolmogorov", WIND, 4.5),
+     "kernel_table memory_samples", "memory_samples"),
+    ("partial_kernel_table_wind_none", lambda: soaring.partial_kernel_table(None, 4),
+     "partial_kernel_table wind", "wind"),
+    ("gp_params_none", lambda: soaring.GaussianProcess(SE, None), "GaussianProcess params", "params"),
+    ("gp_observe_time_text", lambda: soaring.GaussianProcess(SE).observe("0", ZEROS3, ZEROS3),
+     "GaussianProcess.observe t", "t"),
+    ("gp_predict_time_huge", lambda: soaring.GaussianProcess(SE).predict(10**400, ZEROS3),
+     "GaussianProcess.predict t", "GaussianProcess.predict t"),
+    ("glider_params_none", lambda: soaring.Glider(None), "Glider params", "params"),
+    ("glider_state_bank_text", lambda: soaring.GliderState(bank="0"), "GliderState bank", "bank"),
+    ("glider_apply_move_float", lambda: soaring.Glider().apply(soaring.GliderState(), 1.0),
+     "Glider.apply move", "move"),
+    ("glider_step_state_none", lambda: soaring.Glider().step(None, 0.0, 0.05, ZEROS3),
+     "Glider.step state = None (allowed: a GliderState)", "state"),
+    ("sailplane_move_code_range", lambda: soaring.Sailplane.move_code(2, 0),
+     "Sailplane.move_code bank = 2 (allowed: an integer in [-1, 1])", "bank"),
+    ("sailplane_bank_move_huge", lambda: soaring.Sailplane.bank_move(2**31),
+     "Sailplane.bank_move move", "move"),
+    ("initial_state_seed_negative", lambda: soaring.initial_state(soaring.Glider(), 50.0, -1, 0),
+     "initial_state seed", "seed"),
+    ("initial_state_dynamics_text", lambda: soaring.initial_state("glider", 50.0, 1, 0),
+     "initial_state dynamics", "dynamics"),
+    ("mcts_choice_value", lambda: soaring.MctsChoice(5), "MctsChoice = 5", "MctsChoice"),
+    ("validate_for_text", lambda: soaring.FlightParams().validate_for("0.05"),
+     "FlightParams.validate_for dt", "dt"),
+    ("climb_rate_t0_text", lambda: soaring.climb_rate([0.0, 1.0], [0.0, 1.0], "0", 1.0),
+     "climb_rate t0", "t0"),
+    ("field_seed_negative", lambda: soaring.field_seed(-1, 0), "field_seed seed", "seed"),
+    ("study_cli_string", lambda: soaring._soaring.study_cli("--help"),
+     "study_cli args = '--help' (allowed: a list, each item a string)", "args"),
+    ("study_cli_nul", lambda: soaring._soaring.study_cli(["--no-such-key\0x"]), "study_cli args",
+     "args"),
+    ("threads_float", lambda: soaring.set_num_threads(1.5), "set_num_threads n", "n"),
+    ("threads_bool", lambda: soaring.set_num_threads(True), "set_num_threads n", "n"),
+    ("threads_decimal", lambda: soaring.set_num_threads(decimal.Decimal("1.5")), "set_num_threads n",
+     "n"),
+    ("threads_array", lambda: soaring.set_num_threads(np.zeros((3, 3))), "set_num_threads n", "n"),
+    ("env_core_history_text", lambda: soaring.EnvCore(WIND, "glider", history="8"),
+     "EnvCore history", "history"),
+    ("env_core_field_cache_negative", lambda: soaring.EnvCore(WIND, "glider", field_cache=-1),
+     "EnvCore field_cache", "field_cache"),
+    ("env_core_reset_seed_negative", lambda: env_core().reset(-1, [0]), "EnvCore.reset field_seed",
+     "field_seed"),
+    ("env_core_step_float", lambda: started_core().step([1.5]),
+     "EnvCore.step moves = [1.5] (allowed: a list, each item an integer", "moves"),
+    ("env_core_plan_none", lambda: started_core().plan(None), "EnvCore.plan kind", "kind"),
+    ("env_core_state_huge", lambda: started_core().state(2**64), "EnvCore.state g", "g"),
+    ("env_history_huge", lambda: small_env(history=10**30), "SoaringEnv history", "history"),
+    ("env_history_float", lambda: small_env(history=2.5), "SoaringEnv history", "history"),
+    ("env_wind_number", lambda: small_env(wind=5), "SoaringEnv wind", "wind"),
+    ("env_fields_huge", lambda: small_env(fields=10**7), "fields", "fields"),
+    ("env_seed_text", lambda: small_env(seed="1"), "SoaringEnv seed", "seed"),
+    ("env_reset_seed_negative", lambda: small_env().reset(seed=-1), "SoaringEnv reset seed",
+     "reset seed"),
+    ("env_reset_options_unknown", lambda: small_env().reset(options={"feld": 1}),
+     "SoaringEnv reset options", "options"),
+    ("vector_env_episode_text", lambda: SoaringVectorEnv(num_gliders=2, wind=WIND,
+                                                         episode_seconds="1"),
+     "episode_seconds", "episode_seconds"),
+    ("fly_wind_number", lambda: soaring.fly(5, kinds=["random"]), "fly wind", "wind"),
+]
+
+
+@pytest.mark.parametrize("name,call,text,parameter", BAD_ARGUMENTS,
+                         ids=[c[0] for c in BAD_ARGUMENTS])
+def test_bad_argument_is_refused_by_name(name, call, text, parameter, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(soaring.InvalidArgument) as e:
+        call()
+    message = str(e.value)
+    assert "\n" not in message, message
+    assert text in message, message
+    assert e.value.parameter == parameter
+    assert not os.listdir(tmp_path), "work started"
 
 
 @pytest.mark.parametrize("name,call,names", BAD, ids=[c[0] for c in BAD])
@@ -179,6 +325,72 @@ def test_an_interpreter_without_numpy_is_told_so(tmp_path):
     assert "python3-numpy" in out.stderr
 
 
+@pytest.mark.parametrize("value", [1, np.int64(1), np.int8(1), np.array(1), np.uint64(1)], ids=repr)
+def test_an_integer_parameter_takes_integers(value):
+    soaring.set_num_threads(value)
+    soaring.set_num_threads(1)
+
+
+@pytest.mark.parametrize("value", [1.0, True, np.bool_(True), decimal.Decimal(1), np.array(1.0),
+                                   "1", None, [1]], ids=repr)
+def test_an_integer_parameter_refuses_other_numbers(value):
+    with pytest.raises(soaring.InvalidArgument, match=r"set_num_threads n = .* \(allowed: an "
+                                                      r"integer in \[-2147483648, 2147483647\]\)"):
+        soaring.set_num_threads(value)
+
+
+def test_number_and_flag_parameters():
+    wind = field()
+    for dt in (1, 0.5, np.float32(0.5), np.int64(1), np.array(0.25)):
+        wind.advance(dt)
+    for dt in (True, np.bool_(False), "0.5", 1j, None):
+        with pytest.raises(soaring.InvalidArgument, match="allowed: a number"):
+            wind.advance(dt)
+    f = flight()
+    assert f.add("random", segment_map=True) == 1
+    for flag in (1, 0, None, np.bool_(True), "True"):
+        with pytest.raises(soaring.InvalidArgument, match="allowed: True or False"):
+            f.add("random", segment_map=flag)
+    assert len(f) == 2
+
+
+def test_a_call_that_does_not_fit_raises_pybind11s_type_error():
+    # An unknown keyword, a missing or an extra argument name no parameter's
+    # value: the TypeError lists the signature.
+    for call in (lambda: soaring.set_num_threads(m=1), lambda: soaring.set_num_threads(),
+                 lambda: soaring.set_num_threads(1, 2), lambda: flight().add("random", None, 1, 0,
+                                                                             PLANNER)):
+        with pytest.raises(TypeError, match="incompatible function arguments") as e:
+            call()
+        assert not isinstance(e.value, ValueError)
+
+
+def test_checked_functions_keep_their_signatures():
+    assert soaring.set_num_threads.__doc__.startswith("set_num_threads(n: int) -> None\n")
+    assert soaring.Flight.add.__doc__.startswith(
+        "add(self: soaring._soaring.Flight, kind: str, start: object = None, seed: int = 1, "
+        "glider: int = 0, *, planner: soaring._soaring.MctsParams")
+    assert "Returns its index" in soaring.Flight.add.__doc__
+    assert soaring.FourierWind.__init__.__doc__.startswith(
+        "FourierWind(params: soaring._soaring.WindParams) -> soaring._soaring.FourierWind")
+    assert soaring.Sailplane.move_code.__doc__.startswith("move_code(bank: int, lift: int) -> int")
+
+
+def test_scales_compare_unequal_to_other_types():
+    assert soaring.Scales() == soaring.Scales.paper()
+    assert (soaring.Scales() == 1) is False
+    assert soaring.Scales() != None  # noqa: E711
+
+
+def test_enum_constructors_take_a_member_name_or_value():
+    assert soaring.MctsChoice("most_visited") == soaring.MctsChoice(1) == soaring.MctsChoice.most_visited
+    assert soaring.GustTerm(np.int64(0)) == soaring.GustTerm.residual
+    for value in (2, -1, 1.0, True, None, "best", np.zeros(2), np.array(1.5)):
+        with pytest.raises(soaring.InvalidArgument, match="MctsChoice = .*allowed: 'best_mean', "
+                                                          "'most_visited'"):
+            soaring.MctsChoice(value)
+
+
 def run_python(code, timeout=120):
     """Runs `code` in a fresh interpreter (a crash or a hang is its own)."""
     return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
@@ -225,3 +437,12 @@ def test_kolmogorov_separations_beyond_its_limit_are_refused():
     assert out.stdout.split() == ["KolmogorovKernel::quadrature", "r"] * 2 + [
         "KolmogorovKernel::spectral_rule", "r_limit", "KolmogorovKernel::quadrature", "r", "0.0",
         "True"]
+
+
+def test_fuzz_driver_runs_clean_for_three_seconds():
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fuzz_conversions.py")
+    out = subprocess.run([sys.executable, script, "--seconds", "3", "--seed", "20240601"],
+                         capture_output=True, text=True, timeout=240)
+    assert out.returncode == 0, out.stdout + out.stderr
+    calls = int(out.stdout.split("fuzz_conversions: ")[1].split()[0])
+    assert calls > 1000, out.stdout
